@@ -43,7 +43,7 @@ struct Stats {
 
 rbslam::mono::CoarseToFineConfig g_c2f;
 
-// mode 0: full grid, 1: coarse-to-fine (g_c2f), 2: coarse-to-fine Fast(), 3: RANSAC-8pt.
+// mode 0: full grid, 1: coarse-to-fine (g_c2f), 2: Balanced(), 3: Fast(), 4: RANSAC-8pt.
 void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
   rbslam::Pcg32 rng(1234u);
   rbslam::test::SyntheticSceneConfig sc;
@@ -58,7 +58,8 @@ void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
   const auto region = rbslam::mono::RotationSearchRegion::Identity();
   const rbslam::mono::PoseSearchConfig config;
   const rbslam::mono::CoarseToFineConfig c2f_config =
-      mode == 2 ? rbslam::mono::CoarseToFineConfig::Fast() : g_c2f;
+      mode == 2 ? rbslam::mono::CoarseToFineConfig::Balanced()
+                : (mode == 3 ? rbslam::mono::CoarseToFineConfig::Fast() : g_c2f);
   const bool c2f = mode != 0;
   rbslam::StaticVector<MotionHypothesis, 16> out;
   for (int k = 0; k < trials; ++k) {
@@ -68,7 +69,7 @@ void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
     const auto t0 = std::chrono::steady_clock::now();
     rbslam::Status s;
     rbslam::So3f ransac_best;
-    if (mode == 3) {
+    if (mode == 4) {
       rbslam::mono::RansacEightPointConfig rc;
       rc.num_samples = 1000;
       rc.inlier_threshold = 1.0f / sc.focal_px;  // 1 px Sampson threshold, as in rbslam_fig3
@@ -90,7 +91,7 @@ void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
     st->worst_ms = ms > st->worst_ms ? ms : st->worst_ms;
     ++st->runs;
     if (!s.ok()) continue;
-    if (mode == 3) {  // RANSAC: "best ok" = the top-scored sample; no step 3
+    if (mode == 4) {  // RANSAC: "best ok" = the top-scored sample; no step 3
       if (rbslam::test::RotationWithin(ransac_best, scene.camera1_R_camera2)) ++st->found_best;
       continue;
     }
@@ -153,6 +154,53 @@ void LargestFrame(const char* dir, bool pose_search_only) {
               pose_search_only ? "pose-search files" : "whole mono module", best, best_fn);
 }
 
+// The vote kernel alone on 50 random normals (a mix of one shared peak and noise), side 45:
+// pass 1 portable vs the dispatched version in the same run (a ratio), and VotePairs whole.
+void KernelRow() {
+  using rbslam::mono::kVotePad;
+  constexpr int kN = 50;
+  constexpr int kPairs = kN * (kN - 1) / 2;
+  static float x[64 + kVotePad], y[64 + kVotePad], z[64 + kVotePad], sq[64 + kVotePad];
+  static std::int32_t zero[64 + kVotePad];
+  static std::uint16_t bins[kPairs + kVotePad];
+  static rbslam::mono::TranslationVotes votes;
+  if (!votes.ConfigureSide(45).ok()) return;
+  rbslam::Pcg32 rng(5u);
+  const rbslam::Vec3f t = rbslam::test::RandomUnitVector(&rng);
+  for (int i = 0; i < 64 + kVotePad; ++i) zero[i] = i < kN ? 0 : 1;
+  for (int i = 0; i < kN; ++i) {
+    rbslam::Vec3f v = rbslam::test::RandomUnitVector(&rng);
+    if (i % 2 == 0) v = t.cross(v);
+    x[i] = v.x();
+    y[i] = v.y();
+    z[i] = v.z();
+    sq[i] = v.squaredNorm();
+  }
+  const rbslam::mono::NormalSet set{x, y, z, sq, zero, kN, 0.0027f};
+  constexpr int kReps = 20000;
+  double ns[3];
+  std::uint32_t sink = 0;
+  for (int which = 0; which < 3; ++which) {
+    const double c0 = ThreadCpuMs();
+    for (int r = 0; r < kReps; ++r) {
+      if (which == 0) {
+        sink += static_cast<std::uint32_t>(rbslam::mono::internal::PairBinsPortable(set, 45, bins));
+      } else if (which == 1) {
+        sink += static_cast<std::uint32_t>(rbslam::mono::internal::PairBinsDispatched(set, 45, bins));
+      } else {
+        sink += votes.VotePairs(set, bins).count;
+      }
+      sink += bins[r % kPairs];
+    }
+    ns[which] = 1e6 * (ThreadCpuMs() - c0) / (static_cast<double>(kReps) * kPairs);
+  }
+  std::printf("vote kernel (N = 50, %d pairs, side 45): pass 1 portable %.3f ns/pair, "
+              "dispatched [%s] %.3f ns/pair (x%.2f); VotePairs %.3f ns/pair = %.2f us/rotation "
+              "(sink %u)\n",
+              kPairs, ns[0], rbslam::mono::internal::PairBinsIsa(), ns[1], ns[0] / ns[1], ns[2],
+              1e-3 * ns[2] * kPairs, sink % 10u);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,12 +220,13 @@ int main(int argc, char** argv) {
   for (int scene = 0; scene < 2; ++scene) {
   std::printf("scene: %s\n", scene == 0 ? "synthetic_scene.h defaults (depth 2-10 m, baseline 0.1-0.5 m)"
                                          : "wide parallax (depth 2-5 m, baseline 0.5-1 m)");
-  const char* const names[] = {"full grid", "coarse-to-fine", "c2f Fast()", "RANSAC-8pt 1000"};
-  for (int mode = 0; mode < 4; ++mode) {
+  const char* const names[] = {"full grid", "coarse-to-fine", "c2f Balanced()", "c2f Fast()",
+                               "RANSAC-8pt 1000"};
+  for (int mode = 0; mode < 5; ++mode) {
     for (float r : rates) {
       Stats st;
       Run(r, mode, scene == 1, trials, &st);
-      if (mode == 3) {  // no rotation grid, no step 3
+      if (mode == 4) {  // no rotation grid, no step 3
         std::printf("%-16s %7.0f%% %9.3f %9.3f %9.3f %9.3f %10s %9s %8.0f%%\n", names[mode],
                     100.0f * r, st.cpu_ms / st.runs, st.worst_cpu_ms, st.total_ms / st.runs,
                     st.worst_ms, "-", "-", 100.0 * st.found_best / st.runs);
@@ -191,6 +240,7 @@ int main(int argc, char** argv) {
     }
   }
   }
+  KernelRow();
   std::printf("sizeof(PoseSearch<64,16>) = %zu bytes\n", sizeof(PoseSearch<64, 16>));
   std::printf("sizeof(PoseSearchCore)    = %zu bytes\n", sizeof(rbslam::mono::PoseSearchCore));
   std::printf("sizeof(TranslationVotes)  = %zu bytes\n", sizeof(rbslam::mono::TranslationVotes));

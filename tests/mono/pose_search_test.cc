@@ -89,14 +89,7 @@ TEST_CASE("TranslationVotes: sign-free bins, bin centres, one peak for coplanar 
     sq[i] = n.squaredNorm();
     zero[i] = 0;
   }
-  NormalSet set;
-  set.x = x;
-  set.y = y;
-  set.z = z;
-  set.squared = sq;
-  set.zero = zero;
-  set.count = 20;
-  set.parallel_sin_sq = 0.0f;
+  NormalSet set{x, y, z, sq, zero, 20, 0.0f};
   VotePeak a;
   VotePeak b;
   {
@@ -114,6 +107,58 @@ TEST_CASE("TranslationVotes: sign-free bins, bin centres, one peak for coplanar 
   set.parallel_sin_sq = 2.0f;  // every pair is "parallel"
   const VotePeak c = votes.VotePairs(set, bins);
   CHECK(c.count == 0);
+}
+
+TEST_CASE("TranslationVotes: the dispatched vote kernel gives the portable kernel's bins") {
+  // On x86-64 hosts with AVX-512 this checks the hand-written 512-bit kernel (else AVX2 or the
+  // portable code against itself): same bins bit for bit, skip bins included.
+  static TranslationVotes votes;
+  constexpr int kMax = 64;
+  static float x[kMax + kVotePad], y[kMax + kVotePad], z[kMax + kVotePad], sq[kMax + kVotePad];
+  static std::int32_t zero[kMax + kVotePad];
+  static std::uint16_t got[kMax * (kMax - 1) / 2 + kVotePad];
+  static std::uint16_t want[kMax * (kMax - 1) / 2 + kVotePad];
+  Pcg32 rng(11);
+  const int counts[] = {5, 16, 17, 50, 64};
+  const std::int32_t sides[] = {4, 45, 64};
+  std::int64_t pairs_checked = 0;
+  std::int64_t skipped = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = counts[trial % 5];
+    REQUIRE(votes.ConfigureSide(sides[trial % 3]).ok());
+    const Vec3f t = test::RandomUnitVector(&rng);
+    for (int i = 0; i < kMax + kVotePad; ++i) {
+      x[i] = y[i] = z[i] = sq[i] = 0.0f;
+      zero[i] = 1;
+    }
+    for (int i = 0; i < n; ++i) {
+      // Half the normals ⟂ t (one shared peak), some repeated (parallel pairs), some on a
+      // cube-face diagonal (|x| = |y| = |z| ties), a few flagged "explained by R alone".
+      Vec3f v = test::RandomUnitVector(&rng);
+      if (i % 2 == 0) v = t.cross(v);
+      if (i % 7 == 3) v = Vec3f(x[i - 1], y[i - 1], z[i - 1]) * 2.0f;
+      if (i % 11 == 5) v = Vec3f(0.5f, -0.5f, 0.5f);
+      x[i] = v.x();
+      y[i] = v.y();
+      z[i] = v.z();
+      sq[i] = v.squaredNorm();
+      zero[i] = (i % 13 == 6) ? 1 : 0;
+    }
+    const NormalSet set{x, y, z, sq, zero, n, Square(std::sin(DegToRad(3.0f)))};
+    const std::int32_t pairs = internal::PairBinsPortable(set, votes.side(), want);
+    REQUIRE(pairs == n * (n - 1) / 2);
+    const VotePeak peak = votes.VotePairs(set, got);
+    std::int32_t peak_count = 0;
+    for (std::int32_t k = 0; k < pairs; ++k) {
+      CHECK(got[k] == want[k]);
+      if (want[k] == peak.bin) ++peak_count;
+      if (want[k] >= votes.skip_bin()) ++skipped;
+    }
+    CHECK(peak_count == peak.count);
+    pairs_checked += pairs;
+  }
+  CHECK(pairs_checked > 20000);
+  CHECK(skipped > 500);  // the skip paths ran
 }
 
 TEST_CASE("RotationGrid and search regions") {
@@ -495,11 +540,14 @@ TEST_CASE("PoseSearch: coarse-to-fine recovers random noise-free poses within it
   static StaticVector<MotionHypothesis, 16> c2f;
   Pcg32 rng(31);
   const std::int32_t half = static_cast<std::int32_t>(kWideDeg + 0.5f);
-  const CoarseToFineConfig configs[] = {CoarseToFineConfig(), CoarseToFineConfig::Fast()};
-  // ±10° at 1°: 125 + 2·24·27 + 27 = 1,448 (default), 125 + 2·4·27 + 27 = 368 (Fast), of 9,261.
+  const CoarseToFineConfig configs[] = {CoarseToFineConfig(), CoarseToFineConfig::Balanced(),
+                                         CoarseToFineConfig::Fast()};
+  // ±10° at 1°, of 9,261: 1,331 + 24·27 + 27 = 2,006 (default), 125 + 2·24·27 + 27 = 1,448
+  // (Balanced), 125 + 2·4·27 + 27 = 368 (Fast).
   if (half == 10) {
-    CHECK(C2fWorstCase(configs[0], half) == 1448u);
-    CHECK(C2fWorstCase(configs[1], half) == 368u);
+    CHECK(C2fWorstCase(configs[0], half) == 2006u);
+    CHECK(C2fWorstCase(configs[1], half) == 1448u);
+    CHECK(C2fWorstCase(configs[2], half) == 368u);
   }
   for (int trial = 0; trial < 3; ++trial) {
     CAPTURE(trial);
@@ -509,9 +557,10 @@ TEST_CASE("PoseSearch: coarse-to-fine recovers random noise-free poses within it
                             &full).ok());
     REQUIRE(full.size() >= 1);
     for (const CoarseToFineConfig& config : configs) {
+      CAPTURE(static_cast<int>(config.levels));
       CAPTURE(static_cast<int>(config.cells_per_level));
       GuardedCoarseToFine(region, config, half, &c2f);
-      CHECK(g_search.rotations_scored() <= 1448u);
+      CHECK(g_search.rotations_scored() <= 2006u);
       REQUIRE(c2f.size() >= 1);
       CHECK(AngleDeg(c2f[0].camera1_R_camera2, g_scene.camera1_R_camera2) < 0.05f);
       CHECK(c2f[0].camera1_t_camera2.dot(g_scene.camera1_t_camera2) > 0.999f);

@@ -72,21 +72,24 @@ class PoseSearch {
   /// Coarse-to-fine search (CoarseToFineConfig); same contract, plus InvalidArgument for a
   /// bad `c2f` and OutOfRange when level 0 or a level's list exceeds
   /// PoseSearchCore::kMaxSparseCells.
-  /// What it scores: a coarse lattice (4° for ±10° at 1°, bins ×2.25, 125 cells), 3³ blocks
-  /// at 2° around its 24 best cells, 3³ blocks at 1° around the 24 best of those, then the 3³
-  /// block at 1° around the best refined hypothesis (and step 3 + refinement once more); all
-  /// with every pair (by default). Worst case 1,448 rotations (default) or 368 (Fast())
-  /// instead of 9,261; the actual count is rotations_scored().
-  /// How the result differs from Search: every last-level cell is a full-grid cell voted
-  /// the same way (its score may differ by a vote or two, see CoarseToFineConfig), but (a) a full-grid maximum whose coarse ancestors did not rank among the best
-  /// is never scored — at low parallax (median ~2° in Fig. 3) the vote is sharp in rotation
-  /// (0.5° off turns the normals by 10-30°), so coarse scores predict fine ones poorly and
-  /// this is what costs success; (b) step 3 uses final_h1 (0.5, vs h1 = 0.7) on the scored
-  /// cells only, NMS sees only scored neighbours, and the refined block puts cells next to the
-  /// refined pose, so it reports more candidates (11-15 vs 6-13 on Fig. 3), some of which the
-  /// full grid suppresses: its step-3 success can exceed the full grid's;
-  /// (c) secondary modes away from the refined blocks are not reported. When the full grid's
-  /// best cell is among the scored ones, the best hypothesis is normally the full grid's
+  /// What it scores by default: a coarse lattice (2° for ±10° at 1°, bins ×1.5, 1,331
+  /// cells), 3³ blocks at 1° around its 24 best cells, then the 3³ block at 1° around the
+  /// best refined hypothesis (and step 3 + refinement once more); all with every pair.
+  /// Worst case 2,006 rotations (default), 1,448 (Balanced(): a 4° lattice of 125 cells and a
+  /// 2° level between) or 368 (Fast()) instead of 9,261; the actual count is
+  /// rotations_scored().
+  /// How the result differs from Search: every last-level cell is a full-grid cell voted the
+  /// same way (its score may differ by a vote or two, see CoarseToFineConfig), but (a) a
+  /// full-grid maximum whose coarse ancestors did not rank among the best is never scored — at
+  /// low parallax (median ~2° in Fig. 3) the vote is sharp in rotation (0.5° off turns the
+  /// normals by 10-30°), so coarse scores predict fine ones poorly and this is what costs
+  /// success (measured: with the default 2° lattice within the trial noise of the full grid;
+  /// with Balanced's 4° lattice up to ~10 points below at σ = 0); (b) step 3 uses final_h1
+  /// (0.5, vs h1 = 0.7) on the scored cells only, NMS sees only scored neighbours, and the
+  /// refined block puts cells next to the refined pose, so it reports more candidates than the
+  /// full grid, some of which the full grid suppresses: its step-3 success can exceed the full
+  /// grid's; (c) secondary modes away from the refined blocks are not reported. When the full
+  /// grid's best cell is among the scored ones, the best hypothesis is normally the full grid's
   /// (same cell, same re-vote and refinement; the tests check it on wide-parallax scenes).
   /// Measured success and cost: examples/fig3/README.md.
   Status SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f> q2,

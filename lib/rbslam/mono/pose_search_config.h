@@ -44,17 +44,18 @@ struct PoseSearchConfig {
 static_assert(sizeof(PoseSearchConfig) <= 48, "PoseSearchConfig budget: 48 bytes");
 
 /// Coarse-to-fine (PoseSearch::SearchCoarseToFine). Level 0 scores the region's lattice at
-/// spacing 2^(levels-1) steps (5³ = 125 cells for ±10° at 1°, levels = 3); each next level
-/// scores the 3×3×3 block at half the spacing around each of the best `cells_per_level` cells
-/// of the level above (`last_level_cells` into the last one); the last integer level has the
-/// region's step, so every cell it scores is a cell of the full grid, voted with the same
-/// bins (the score can differ by a vote or two: Search builds R by an angle-addition
-/// recurrence, this by FromRollPitchYaw). Optionally the 26 half-step neighbours of its best `half_step_cells` cells are
-/// scored too (same bins). A level at spacing 2^k steps votes with bins coarse_bin_scale^k
-/// and a parallax floor coarse_zero_parallax_scale^k times the fine ones. Every level votes
-/// with all N(N-1)/2 pairs unless coarse_points < N (then the levels above the last use an
-/// evenly spread subset; measured: 25 of 50 saves 1/3 of the time but loses up to 15 points
-/// at 30-50 % outliers, so it is off by default).
+/// spacing 2^(levels-1) steps (11³ = 1,331 cells at 2° for ±10° at 1°, levels = 2; 5³ = 125
+/// at 4° for levels = 3); each next level scores the 3×3×3 block at half the spacing around
+/// each of the best `cells_per_level` cells of the level above (`last_level_cells` into the
+/// last one); the last integer level has the region's step, so every cell it scores is a cell
+/// of the full grid, voted with the same bins (the score can differ by a vote or two: Search
+/// builds R by an angle-addition recurrence, this by FromRollPitchYaw). Optionally the 26
+/// half-step neighbours of its best `half_step_cells` cells are scored too (same bins). A
+/// level at spacing 2^k steps votes with bins coarse_bin_scale^k and a parallax floor
+/// coarse_zero_parallax_scale^k times the fine ones. Every level votes with all N(N-1)/2
+/// pairs unless coarse_points < N (then the levels above the last use an evenly spread
+/// subset; measured: 25 of 50 saves 1/3 of the time but loses up to 15 points at 30-50 %
+/// outliers, so it is off by default).
 /// Then (refined_blocks > 0) the 3³ lattice blocks around the nearest cells of the best
 /// refined hypotheses are scored, and step 3 and the refinement run again over the extended
 /// list: this places fine cells where the refinement, not the coarse vote, says the pose is
@@ -62,16 +63,21 @@ static_assert(sizeof(PoseSearchConfig) <= 48, "PoseSearchConfig budget: 48 bytes
 /// Worst-case rotations scored (each cell at most once per level):
 ///   cells(level 0) + (levels - 2) × cells_per_level × 27 + last × 27 + half_step_cells × 26
 ///   + refined_blocks × 27,
-/// last = last_level_cells or cells_per_level; at most 125 + 2·24·27 + 27 = 1,448 for the
-/// default on ±10° (vs 9,261), and 368 for Fast().
-/// Defaults (measured in examples/fig3, see its README): 24 cells by score without NMS, bins
-/// ×1.5 per doubling, parallax floor unscaled, h1 0.5, one refined block — the cheapest
-/// setting found whose best-refined success is within a few points of the full grid's at
-/// σ = 0.5 px in every Fig. 3 cell; at σ = 0 it stays up to ~10 points below at 30-50 %
-/// outliers. ~4 ms per search (~1,000-1,200 rotations) against ~28 ms for the full grid.
+/// last = last_level_cells or cells_per_level. On ±10° at 1° (9,261 cells):
+///   default (2 levels, 24 cells)    1,331 + 24·27 + 27 = 2,006  (~1/4.6 of the full grid)
+///   Balanced() (3 levels, 24 cells)   125 + 2·24·27 + 27 = 1,448
+///   Fast() (3 levels, 4 local maxima) 125 + 2·4·27 + 27 = 368.
+/// How they differ from the full grid (examples/fig3, 200 trials per cell, see its README): a
+/// 1° maximum whose coarse ancestors do not rank is never scored. At ~2° parallax the vote is
+/// sharp in rotation, so a 4° lattice (Balanced) says little about where the 1° maximum is:
+/// its best-refined success is within a few points of the full grid's at σ = 0.5 px but up to
+/// ~10 points below at σ = 0, 30-50 % outliers. A 2° lattice (the default) is within the
+/// trial noise of the full grid (±5 points; mostly above it at σ = 0.5) at every outlier rate.
+/// Step 3 lists more candidates than the full grid (no NMS on the coarse levels), so its
+/// step-3 row is not comparable one to one.
 /// Size: 20 bytes.
 struct CoarseToFineConfig {
-  std::uint8_t levels = 3;            ///< number of integer-step levels, 2..6 [-]
+  std::uint8_t levels = 2;            ///< number of integer-step levels, 2..6 [-]
   std::uint8_t cells_per_level = 24;  ///< cells refined from one level to the next [-]
   std::uint8_t last_level_cells = 0;  ///< cells refined into the last level (0: cells_per_level) [-]
   std::uint8_t half_step_cells = 0;   ///< last-level cells whose half-step neighbours are scored [-]
@@ -89,11 +95,20 @@ struct CoarseToFineConfig {
   /// Step-3 threshold h1 on the last level's cells, [0, 1) (0: PoseSearchConfig::h1) [-].
   float final_h1 = 0.5f;
 
+  /// The 4° lattice of session 2: 3 levels, otherwise the defaults. At most 1,448 rotations
+  /// on ±10°; up to ~10 points below the full grid's best refined at σ = 0.
+  static CoarseToFineConfig Balanced() {
+    CoarseToFineConfig c;
+    c.levels = 3;
+    return c;
+  }
+
   /// Session-1 setting (4 local maxima per level, bins and parallax floor doubled per level,
-  /// h1 = 0.7) plus one refined block: at most 368 rotations on ±10°, ~1.4 ms, but 8-26
-  /// points below the full grid's best refined at ~2° parallax.
+  /// h1 = 0.7) plus one refined block: at most 368 rotations on ±10°, but 8-26 points below
+  /// the full grid's best refined at ~2° parallax.
   static CoarseToFineConfig Fast() {
     CoarseToFineConfig c;
+    c.levels = 3;
     c.cells_per_level = 4;
     c.coarse_nms = true;
     c.coarse_bin_scale = 2.0f;

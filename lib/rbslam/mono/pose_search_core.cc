@@ -192,14 +192,7 @@ VotePeak PoseSearchCore::ScoreRotation(const Mat3f& R, float zero_parallax_rad,
     nsq[i] = sq;
     zero[i] = (sq < zero_sq && dot > 0.0f) ? 1 : 0;
   }
-  NormalSet set;
-  set.x = nx;
-  set.y = ny;
-  set.z = nz;
-  set.squared = nsq;
-  set.zero = zero;
-  set.count = n_;
-  set.parallel_sin_sq = parallel_sin_sq;
+  const NormalSet set{nx, ny, nz, nsq, zero, n_, parallel_sin_sq};
   return votes_.VotePairs(set, buffers.pair_bins);
 }
 

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "rbslam/geometry/numeric.h"
+
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
 
 namespace rbslam::mono {
 namespace {
@@ -120,10 +125,98 @@ inline __attribute__((always_inline)) std::int32_t PairBinsBody(const NormalSet&
 }
 
 #if defined(RBSLAM_VOTE_MULTIVERSION)
-__attribute__((target("avx512f,avx512bw,avx512vl,avx512dq,prefer-vector-width=512")))
-std::int32_t PairBinsAvx512(const NormalSet& normals, std::int32_t side, std::uint16_t* bins) {
-  return PairBinsBody(normals, side, bins);
+// GCC 12's avx512fintrin.h seeds some results with _mm512_undefined_*(): a known false
+// -Wmaybe-uninitialized inside the intrinsics, silenced for the AVX-512 kernel only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define RBSLAM_AVX512 __attribute__((target("avx512f"), always_inline)) inline
+// (EqualAngle(x) + 1)·half_side truncated, at most side - 1: one face-axis cell, operation by
+// operation as in PairBinsBody.
+RBSLAM_AVX512 __m512i Cell512(__m512 x, __m512 half_side, __m512i last_cell) {
+  const __m512 one = _mm512_set1_ps(1.0f);
+  const __m512 a = _mm512_abs_ps(x);
+  const __m512 poly =
+      _mm512_add_ps(_mm512_set1_ps(0.31157f), _mm512_mul_ps(_mm512_set1_ps(0.08442f), a));
+  const __m512 warped =
+      _mm512_mul_ps(x, _mm512_add_ps(one, _mm512_mul_ps(_mm512_sub_ps(one, a), poly)));
+  const __m512 w = _mm512_mul_ps(_mm512_add_ps(warped, one), half_side);
+  return _mm512_min_epi32(_mm512_cvttps_epi32(w), last_cell);
 }
+#undef RBSLAM_AVX512
+
+// AVX-512 by hand: GCC vectorises the portable body for AVX-512 with 256-bit vectors only.
+// The same operations in the same order as PairBinsBody (no FMA: -ffp-contract=off there),
+// so the bins are bit-identical (tested against PairBinsPortable).
+__attribute__((target("avx512f"))) std::int32_t PairBinsAvx512(const NormalSet& normals,
+                                                               std::int32_t side,
+                                                               std::uint16_t* pair_bins) {
+  static_assert(kVoteBlock == 16, "one 512-bit vector of floats per block");
+  const std::int32_t n = normals.count;
+  const std::int32_t face_cells = side * side;
+  const __m512 half_side = _mm512_set1_ps(0.5f * static_cast<float>(side));
+  const __m512 one = _mm512_set1_ps(1.0f);
+  const __m512 tiny = _mm512_set1_ps(1e-30f);
+  const __m512i last_cell = _mm512_set1_epi32(side - 1);
+  const __m512i side_v = _mm512_set1_epi32(side);
+  const __m512i face_cells_v = _mm512_set1_epi32(face_cells);
+  const __m512i face1 = _mm512_set1_epi32(1);
+  const __m512i face2 = _mm512_set1_epi32(2);
+  const __m512i skip_lanes = _mm512_add_epi32(
+      _mm512_set1_epi32(3 * face_cells),
+      _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  std::uint16_t* out = pair_bins;
+  for (std::int32_t i = 0; i + 1 < n; ++i) {
+    const __m512 ax = _mm512_set1_ps(normals.x[i]);
+    const __m512 ay = _mm512_set1_ps(normals.y[i]);
+    const __m512 az = _mm512_set1_ps(normals.z[i]);
+    const __m512 thr = _mm512_set1_ps(normals.parallel_sin_sq * normals.squared[i]);
+    const __mmask16 zi = normals.zero[i] != 0 ? static_cast<__mmask16>(0xFFFF) : 0;
+    const std::int32_t m = n - i - 1;
+    for (std::int32_t k0 = 0; k0 < m; k0 += kVoteBlock) {
+      const std::int32_t j = i + 1 + k0;
+      const __m512 bx = _mm512_loadu_ps(normals.x + j);
+      const __m512 by = _mm512_loadu_ps(normals.y + j);
+      const __m512 bz = _mm512_loadu_ps(normals.z + j);
+      const __m512 tx = _mm512_sub_ps(_mm512_mul_ps(ay, bz), _mm512_mul_ps(az, by));
+      const __m512 ty = _mm512_sub_ps(_mm512_mul_ps(az, bx), _mm512_mul_ps(ax, bz));
+      const __m512 tz = _mm512_sub_ps(_mm512_mul_ps(ax, by), _mm512_mul_ps(ay, bx));
+      const __m512 fx = _mm512_abs_ps(tx);
+      const __m512 fy = _mm512_abs_ps(ty);
+      const __m512 fz = _mm512_abs_ps(tz);
+      const __mmask16 x_major = _mm512_cmp_ps_mask(fx, fy, _CMP_GE_OQ) &
+                                _mm512_cmp_ps_mask(fx, fz, _CMP_GE_OQ);
+      const __mmask16 z_major =
+          static_cast<__mmask16>(~x_major) & _mm512_cmp_ps_mask(fz, fy, _CMP_GT_OQ);
+      const __m512 major =
+          _mm512_mask_blend_ps(x_major, _mm512_mask_blend_ps(z_major, ty, tz), tx);
+      const __m512 minor_u = _mm512_mask_blend_ps(x_major, tx, ty);
+      const __m512 minor_v = _mm512_mask_blend_ps(z_major, tz, ty);
+      const __m512 safe_major = _mm512_mask_blend_ps(
+          _mm512_cmp_ps_mask(_mm512_abs_ps(major), tiny, _CMP_GT_OQ), one, major);
+      const __m512 inv = _mm512_div_ps(one, safe_major);
+      const __m512i iu = Cell512(_mm512_mul_ps(minor_u, inv), half_side, last_cell);
+      const __m512i iv = Cell512(_mm512_mul_ps(minor_v, inv), half_side, last_cell);
+      const __m512i face =
+          _mm512_maskz_mov_epi32(static_cast<__mmask16>(~x_major),
+                                 _mm512_mask_blend_epi32(z_major, face1, face2));
+      const __m512i bin = _mm512_add_epi32(
+          _mm512_add_epi32(_mm512_mullo_epi32(face, face_cells_v), _mm512_mullo_epi32(iu, side_v)),
+          iv);
+      const __m512 t2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(tx, tx), _mm512_mul_ps(ty, ty)),
+                                      _mm512_mul_ps(tz, tz));
+      const __mmask16 ill = _mm512_cmp_ps_mask(
+          t2, _mm512_mul_ps(thr, _mm512_loadu_ps(normals.squared + j)), _CMP_LE_OQ);
+      const __mmask16 bzero = _mm512_test_epi32_mask(
+          _mm512_loadu_si512(normals.zero + j), _mm512_set1_epi32(-1));
+      const __mmask16 skip = static_cast<__mmask16>(zi | bzero | ill);
+      const __m512i bins = _mm512_mask_blend_epi32(skip, bin, skip_lanes);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k0), _mm512_cvtepi32_epi16(bins));
+    }
+    out += m;
+  }
+  return static_cast<std::int32_t>(out - pair_bins);
+}
+#pragma GCC diagnostic pop
 __attribute__((target("avx2,fma"))) std::int32_t PairBinsAvx2(const NormalSet& normals,
                                                               std::int32_t side,
                                                               std::uint16_t* bins) {
@@ -133,7 +226,7 @@ __attribute__((target("avx2,fma"))) std::int32_t PairBinsAvx2(const NormalSet& n
 
 std::int32_t PairBins(const NormalSet& normals, std::int32_t side, std::uint16_t* bins) {
 #if defined(RBSLAM_VOTE_MULTIVERSION)
-  static const int isa = __builtin_cpu_supports("avx512bw") ? 2 : (__builtin_cpu_supports("avx2") ? 1 : 0);
+  static const int isa = __builtin_cpu_supports("avx512f") ? 2 : (__builtin_cpu_supports("avx2") ? 1 : 0);
   if (isa == 2) return PairBinsAvx512(normals, side, bins);
   if (isa == 1) return PairBinsAvx2(normals, side, bins);
 #endif
@@ -141,6 +234,24 @@ std::int32_t PairBins(const NormalSet& normals, std::int32_t side, std::uint16_t
 }
 
 }  // namespace
+
+namespace internal {
+std::int32_t PairBinsPortable(const NormalSet& normals, std::int32_t side,
+                              std::uint16_t* pair_bins) {
+  return PairBinsBody(normals, side, pair_bins);
+}
+std::int32_t PairBinsDispatched(const NormalSet& normals, std::int32_t side,
+                                std::uint16_t* pair_bins) {
+  return PairBins(normals, side, pair_bins);
+}
+const char* PairBinsIsa() {
+#if defined(RBSLAM_VOTE_MULTIVERSION)
+  if (__builtin_cpu_supports("avx512f")) return "avx512f (intrinsics)";
+  if (__builtin_cpu_supports("avx2")) return "avx2 (auto-vectorised)";
+#endif
+  return "baseline (auto-vectorised)";
+}
+}  // namespace internal
 
 VotePeak TranslationVotes::VotePairs(const NormalSet& normals, std::uint16_t* pair_bins) {
   const std::int32_t skip_bin = 3 * side_ * side_;
@@ -158,7 +269,14 @@ VotePeak TranslationVotes::VotePairs(const NormalSet& normals, std::uint16_t* pa
       peak.bin = b;
     }
   }
-  for (std::int32_t k = 0; k < pairs; ++k) counts_[pair_bins[k]] = 0;
+  // Clear: the whole table when that is fewer bytes than one scalar store per pair (a vector
+  // memset writes ~32 bytes per store), else exactly the touched bins.
+  const std::uint32_t table_bytes = static_cast<std::uint32_t>(skip_bin + kVoteBlock) * 2u;
+  if (static_cast<std::uint32_t>(pairs) * 32u > table_bytes) {
+    std::memset(counts_, 0, table_bytes);
+  } else {
+    for (std::int32_t k = 0; k < pairs; ++k) counts_[pair_bins[k]] = 0;
+  }
   return peak;
 }
 

@@ -14,8 +14,9 @@
 // The table stays all-zero between calls: VotePairs increments the bins it touches (tracking
 // the running peak) and then clears exactly those (no per-rotation clearing of the table).
 // Kernel: pass 1 computes all pair bins branch-free in blocks of kVoteBlock over zero-padded
-// arrays (auto-vectorised; on x86-64 Linux also built for AVX2 and AVX-512 and dispatched
-// with __builtin_cpu_supports); pass 2 is the scalar histogram.
+// arrays (auto-vectorised; on x86-64 Linux (GCC) also built for AVX2 and, by hand with 512-bit
+// intrinsics, for AVX-512, dispatched with __builtin_cpu_supports; every version gives the same
+// bins bit for bit); pass 2 is the scalar histogram.
 // Size: 24,612 bytes (3·64² + 16 uint16 counts + the side).
 #pragma once
 
@@ -81,6 +82,18 @@ class TranslationVotes {
   std::uint16_t counts_[kMaxBins];
   std::int32_t side_ = 45;
 };
+namespace internal {
+/// Pass 1 of VotePairs in its portable form (the baseline ISA's code): the reference the
+/// dispatched kernels are tested against. Returns the number of pairs.
+std::int32_t PairBinsPortable(const NormalSet& normals, std::int32_t side,
+                              std::uint16_t* pair_bins);
+/// Pass 1 as VotePairs runs it (the version picked for this CPU), for tests and benchmarks.
+std::int32_t PairBinsDispatched(const NormalSet& normals, std::int32_t side,
+                                std::uint16_t* pair_bins);
+/// Name of the version PairBinsDispatched runs on this CPU.
+const char* PairBinsIsa();
+}  // namespace internal
+
 static_assert(sizeof(TranslationVotes) <= 24612, "TranslationVotes budget: 24,612 bytes");
 
 }  // namespace rbslam::mono
