@@ -30,6 +30,9 @@ if(RBSLAM_BUILD_TESTS)
     ${_data}/two_view_good.txt ${_cam} --candidates)
   rbslam_two_view_case(good_c2f 0 "coarse-to-fine.*expect rpy .*: ok"
     ${_data}/two_view_good.txt ${_cam} --coarse-to-fine --expect-rpy 2 -3 5)
+  # ±12°: wider than the default c2f's 2° lattice holds, so the tool takes Balanced().
+  rbslam_two_view_case(good_c2f_wide 0 "coarse-to-fine, Balanced\\(\\).*expect rpy .*: ok"
+    ${_data}/two_view_good.txt ${_cam} --coarse-to-fine --range-deg 12 --expect-rpy 2 -3 5)
   rbslam_two_view_case(good_gyro 0 "expect rpy .*: ok"
     ${_data}/two_view_good.txt ${_cam} --gyro 2 -3 5 --range-deg 3 --expect-rpy 2 -3 5)
   rbslam_two_view_case(good_distorted 0 "expect rpy .*: ok"

@@ -292,18 +292,23 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   const rbslam::Span<const Vec3f> s1(q1, n);
   const rbslam::Span<const Vec3f> s2(q2, n);
-  const rbslam::Status status =
-      o.coarse_to_fine
-          ? g_search.SearchCoarseToFine(s1, s2, region, config, rbslam::mono::CoarseToFineConfig(),
-                                        &g_out)
-          : g_search.Search(s1, s2, region, config, &g_out);
+  // The default's 2-step lattice covers at most ±11 steps (11³ level-0 cells); wider regions
+  // take Balanced() (a 4-step lattice).
+  const bool wide = o.range_deg / o.step_deg > 11.5f;
+  const rbslam::mono::CoarseToFineConfig c2f =
+      wide ? rbslam::mono::CoarseToFineConfig::Balanced() : rbslam::mono::CoarseToFineConfig();
+  const rbslam::Status status = o.coarse_to_fine
+                                    ? g_search.SearchCoarseToFine(s1, s2, region, config, c2f, &g_out)
+                                    : g_search.Search(s1, s2, region, config, &g_out);
   const auto t1 = std::chrono::steady_clock::now();
   const Vec3f center_rpy = region.center.ToRollPitchYaw() * kRadToDeg;
   std::printf("# %s: %zu matches; grid centre rpy %+.2f %+.2f %+.2f deg, +-%.2f deg at %.2f deg;"
               " %s\n",
               o.path, n, static_cast<double>(center_rpy.x()), static_cast<double>(center_rpy.y()),
               static_cast<double>(center_rpy.z()), static_cast<double>(o.range_deg),
-              static_cast<double>(o.step_deg), o.coarse_to_fine ? "coarse-to-fine" : "full grid");
+              static_cast<double>(o.step_deg),
+              !o.coarse_to_fine ? "full grid"
+                                : (wide ? "coarse-to-fine, Balanced()" : "coarse-to-fine"));
   if (status == rbslam::Status::NotFound()) {
     std::printf("# no hypothesis: the best vote is below the minimum score (all outliers?)\n");
     return 3;

@@ -75,6 +75,9 @@ static_assert(sizeof(PoseSearchConfig) <= 48, "PoseSearchConfig budget: 48 bytes
 /// trial noise of the full grid (±5 points; mostly above it at σ = 0.5) at every outlier rate.
 /// Step 3 lists more candidates than the full grid (no NMS on the coarse levels), so its
 /// step-3 row is not comparable one to one.
+/// Level 0 must fit PoseSearchCore::kMaxSparseCells (1,536), else OutOfRange: the default's
+/// 2-step lattice covers regions up to ±11 steps per axis (11³ = 1,331 cells; ±12 has 13³);
+/// Balanced() and Fast() cover every region the grid itself allows (kMaxRotationCells).
 /// Size: 20 bytes.
 struct CoarseToFineConfig {
   std::uint8_t levels = 2;            ///< number of integer-step levels, 2..6 [-]
