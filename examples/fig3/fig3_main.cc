@@ -103,6 +103,7 @@ struct Options {
   bool ransac = true;  // run RANSAC (--no-ransac skips it)
   bool parallax_study = false;  // --parallax-study: the baseline sweep instead of Fig. 3
   rbslam::mono::CoarseToFineConfig c2f;  // --c2f-* flags
+  rbslam::mono::PoseSearchConfig search;  // --min-inliers, --h1
   int rates = 7;  // outlier rates 10%, 20%, ... (first `rates` of the 7)
   SyntheticSceneConfig scene;  // depth, baseline, angle range (the defaults are the setup above)
 };
@@ -167,6 +168,23 @@ bool ParseOptions(int argc, char** argv, Options* o) {
       o->c2f = rbslam::mono::CoarseToFineConfig::Fast();
     } else if (a == "--c2f-no-nms") {
       o->c2f.coarse_nms = false;
+    } else if (a == "--c2f-nms") {
+      o->c2f.coarse_nms = true;
+    } else if (a == "--min-inliers") {
+      if (!next(&v)) return false;
+      const int x = std::atoi(v);
+      if (x < 1 || x > 50) {
+        std::fprintf(stderr, "rbslam_fig3: --min-inliers must be in [1, 50]\n");
+        return false;
+      }
+      o->search.min_inliers = static_cast<std::uint8_t>(x);
+    } else if (a == "--h1") {
+      if (!next(&v)) return false;
+      o->search.h1 = std::strtof(v, nullptr);
+      if (!(o->search.h1 > 0.0f && o->search.h1 < 1.0f)) {
+        std::fprintf(stderr, "rbslam_fig3: --h1 must be in (0, 1)\n");
+        return false;
+      }
     } else if (a == "--no-full") {
       o->full = false;
     } else if (a == "--no-ransac") {
@@ -201,7 +219,8 @@ bool ParseOptions(int argc, char** argv, Options* o) {
           "                   [--max-angle-deg A (8)] [--no-opencv] [--no-full] [--no-ransac]\n"
           "                   [--c2f-levels L] [--c2f-cells K] [--c2f-last-cells K2] [--c2f-half-cells H]\n"
           "                   [--c2f-points P] [--c2f-refined-blocks B]\n"
-          "                   [--c2f-bin-scale B] [--c2f-zp-scale Z] [--c2f-h1 H1] [--c2f-no-nms]\n"
+          "                   [--c2f-bin-scale B] [--c2f-zp-scale Z] [--c2f-h1 H1] [--c2f-[no-]nms]\n"
+          "                   [--min-inliers N (12)] [--h1 H (0.7)]: PoseSearchConfig\n"
           "                   [--c2f-fast]: CoarseToFineConfig::Fast() (before other --c2f-*)\n"
           "                   (coarse-to-fine options, defaults: CoarseToFineConfig)\n"
           "                   [--parallax-study]: instead of Fig. 3, sigma = 0.5 px, 30 %% and\n"
@@ -277,7 +296,7 @@ void RunTrial(const Options& o, const SyntheticSceneConfig& scene_config, std::u
   const auto q1 = g_scene.bearings1();
   const auto q2 = g_scene.bearings2();
   const RotationSearchRegion region = RotationSearchRegion::Identity(10.0f, 1.0f);
-  const rbslam::mono::PoseSearchConfig config;
+  const rbslam::mono::PoseSearchConfig& config = o.search;
   ++cell->trials;
 
   // Voting, full grid.

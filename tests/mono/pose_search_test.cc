@@ -12,6 +12,7 @@
 #include "mono/synthetic_scene.h"
 #include "rbslam/base/static_vector.h"
 #include "rbslam/mono/pose_search.h"
+#include "rbslam/mono/pose_search_internal.h"
 #include "support/alloc_guard.h"
 
 namespace rbslam::mono {
@@ -138,6 +139,10 @@ TEST_CASE("TranslationVotes: the dispatched vote kernel gives the portable kerne
       if (i % 2 == 0) v = t.cross(v);
       if (i % 7 == 3) v = Vec3f(x[i - 1], y[i - 1], z[i - 1]) * 2.0f;
       if (i % 11 == 5) v = Vec3f(0.5f, -0.5f, 0.5f);
+      // Axis and face-diagonal normals: their pairs give exact |t_x| = |t_y| or |t_y| = |t_z|
+      // ties, where the kernels' face choice must agree.
+      if (i % 11 == 8) v = Vec3f::Unit(i % 3);
+      if (i % 11 == 9) v = (i % 2 == 0) ? Vec3f(0.0f, 0.5f, 0.5f) : Vec3f(0.5f, 0.5f, 0.0f);
       x[i] = v.x();
       y[i] = v.y();
       z[i] = v.z();
@@ -159,6 +164,63 @@ TEST_CASE("TranslationVotes: the dispatched vote kernel gives the portable kerne
   }
   CHECK(pairs_checked > 20000);
   CHECK(skipped > 500);  // the skip paths ran
+}
+
+TEST_CASE("Coarse-to-fine NMS: LatticeNms equals SparseNms on a lattice; radius 0 is top-K") {
+  using Scored = PoseSearchCore::Scored;
+  // A 5 × 3 × 4 lattice at spacing 4 half-steps whose last node on axis 0 is clamped 2 closer
+  // (as at a region's edge); scores 0..5 so that ties are frequent.
+  constexpr std::int32_t kSpacing = 4;
+  const std::int32_t dims[3] = {5, 3, 4};
+  static Scored cells[60];
+  static Scored lattice_best[64];
+  static Scored sparse_best[64];
+  Pcg32 rng(21);
+  for (int trial = 0; trial < 50; ++trial) {
+    int n = 0;
+    for (std::int32_t a = 0; a < dims[0]; ++a) {
+      for (std::int32_t b = 0; b < dims[1]; ++b) {
+        for (std::int32_t c = 0; c < dims[2]; ++c) {
+          Scored& cell = cells[n++];
+          cell.offset[0] = static_cast<std::int16_t>(a * kSpacing - (a == 4 ? 2 : 0));
+          cell.offset[1] = static_cast<std::int16_t>(b * kSpacing);
+          cell.offset[2] = static_cast<std::int16_t>(c * kSpacing);
+          cell.score = static_cast<std::uint16_t>(rng.NextU32() % 6u);
+        }
+      }
+    }
+    for (std::size_t cap : {std::size_t{4}, std::size_t{64}}) {
+      std::size_t n_lattice = 0;
+      std::size_t n_sparse = 0;
+      const float threshold = trial % 2 == 0 ? 0.0f : 2.5f;
+      internal::LatticeNms(cells, dims, threshold, lattice_best, &n_lattice, cap);
+      internal::SparseNms(cells, 60, kSpacing, threshold, sparse_best, &n_sparse, cap);
+      REQUIRE(n_lattice == n_sparse);
+      CHECK(n_lattice >= 1);
+      for (std::size_t k = 0; k < n_lattice; ++k) {
+        CHECK(lattice_best[k].score == sparse_best[k].score);
+        for (int axis = 0; axis < 3; ++axis) {
+          CHECK(lattice_best[k].offset[axis] == sparse_best[k].offset[axis]);
+        }
+      }
+      // Radius 0 (distinct cells): the `cap` best cells above the threshold by score, ties in
+      // list order, i.e. a stable sort.
+      internal::SparseNms(cells, 60, 0, threshold, sparse_best, &n_sparse, cap);
+      std::size_t want = 0;
+      for (std::uint16_t score = 5;; --score) {
+        for (int i = 0; i < 60 && want < cap; ++i) {
+          if (cells[i].score != score || !(static_cast<float>(score) > threshold)) continue;
+          REQUIRE(want < n_sparse);
+          CHECK(sparse_best[want].offset[0] == cells[i].offset[0]);
+          CHECK(sparse_best[want].offset[1] == cells[i].offset[1]);
+          CHECK(sparse_best[want].offset[2] == cells[i].offset[2]);
+          ++want;
+        }
+        if (score == 0) break;
+      }
+      CHECK(want == n_sparse);
+    }
+  }
 }
 
 TEST_CASE("RotationGrid and search regions") {

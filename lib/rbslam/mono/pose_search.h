@@ -73,7 +73,7 @@ class PoseSearch {
   /// bad `c2f` and OutOfRange when level 0 or a level's list exceeds
   /// PoseSearchCore::kMaxSparseCells.
   /// What it scores by default: a coarse lattice (2° for ±10° at 1°, bins ×1.5, 1,331
-  /// cells), 3³ blocks at 1° around its 24 best cells, then the 3³ block at 1° around the
+  /// cells), 3³ blocks at 1° around its 24 best local maxima, then the 3³ block at 1° around the
   /// best refined hypothesis (and step 3 + refinement once more); all with every pair.
   /// Worst case 2,006 rotations (default), 1,448 (Balanced(): a 4° lattice of 125 cells and a
   /// 2° level between) or 368 (Fast()) instead of 9,261; the actual count is
@@ -83,8 +83,9 @@ class PoseSearch {
   /// full-grid maximum whose coarse ancestors did not rank among the best is never scored — at
   /// low parallax (median ~2° in Fig. 3) the vote is sharp in rotation (0.5° off turns the
   /// normals by 10-30°), so coarse scores predict fine ones poorly and this is what costs
-  /// success (measured: with the default 2° lattice within the trial noise of the full grid;
-  /// with Balanced's 4° lattice up to ~10 points below at σ = 0); (b) step 3 uses final_h1
+  /// success (measured: with the default 2° lattice at or above the full grid in 11 of 14
+  /// Fig. 3 cells and within the trial noise in the rest; with Balanced's 4° lattice up to
+  /// ~10 points below at σ = 0); (b) step 3 uses final_h1
   /// (0.5, vs h1 = 0.7) on the scored cells only, NMS sees only scored neighbours, and the
   /// refined block puts cells next to the refined pose, so it reports more candidates than the
   /// full grid, some of which the full grid suppresses: its step-3 success can exceed the full

@@ -97,6 +97,8 @@ Status PoseSearchCore::SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f
   Scored* cur = sparse_[0];
   std::size_t n_cur = 0;
   configure_level(0);
+  // Only the outermost node of an axis can be clamped, and never onto its neighbour, so
+  // every node is a distinct cell and the list is the whole box in lexicographic order.
   for (std::int32_t a = -nodes[0]; a <= nodes[0]; ++a) {
     for (std::int32_t b = -nodes[1]; b <= nodes[1]; ++b) {
       for (std::int32_t c = -nodes[2]; c <= nodes[2]; ++c) {
@@ -104,10 +106,13 @@ Status PoseSearchCore::SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f
         cell.offset[0] = clamp_half(a * top * kHalf, 0);
         cell.offset[1] = clamp_half(b * top * kHalf, 1);
         cell.offset[2] = clamp_half(c * top * kHalf, 2);
-        if (score_lattice(&cell, 1)) cur[n_cur++] = cell;
+        const bool fresh = score_lattice(&cell, 1);
+        RBSLAM_ASSERT(fresh);
+        cur[n_cur++] = cell;
       }
     }
   }
+  const std::int32_t dims0[3] = {2 * nodes[0] + 1, 2 * nodes[1] + 1, 2 * nodes[2] + 1};
   // Levels 1 .. L-1: 3³ blocks at half the spacing around the best cells of the level above.
   Scored* best = best_;
   std::size_t n_best = 0;
@@ -117,7 +122,11 @@ Status PoseSearchCore::SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f
     const std::size_t cells = level + 1 == c2f.levels && c2f.last_level_cells > 0
                                   ? c2f.last_level_cells
                                   : c2f.cells_per_level;
-    SparseNms(cur, n_cur, c2f.coarse_nms ? prev_spacing : 0, 0.0f, best, &n_best, cells);
+    if (level == 1 && c2f.coarse_nms) {
+      LatticeNms(cur, dims0, 0.0f, best, &n_best, cells);  // SparseNms, radius prev_spacing
+    } else {
+      SparseNms(cur, n_cur, c2f.coarse_nms ? prev_spacing : 0, 0.0f, best, &n_best, cells);
+    }
     configure_level(level);
     if (subset && level + 1 == c2f.levels) Load(q1, q2, buffers, q1.size());
     Scored* next = sparse_[level & 1];  // level 0 used sparse_[0]: the lists alternate

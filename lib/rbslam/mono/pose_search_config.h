@@ -64,16 +64,19 @@ static_assert(sizeof(PoseSearchConfig) <= 48, "PoseSearchConfig budget: 48 bytes
 ///   cells(level 0) + (levels - 2) × cells_per_level × 27 + last × 27 + half_step_cells × 26
 ///   + refined_blocks × 27,
 /// last = last_level_cells or cells_per_level. On ±10° at 1° (9,261 cells):
-///   default (2 levels, 24 cells)    1,331 + 24·27 + 27 = 2,006  (~1/4.6 of the full grid)
-///   Balanced() (3 levels, 24 cells)   125 + 2·24·27 + 27 = 1,448
-///   Fast() (3 levels, 4 local maxima) 125 + 2·4·27 + 27 = 368.
+///   default (2 levels, 24 local maxima)  1,331 + 24·27 + 27 = 2,006  (~1/4.6 of the full grid)
+///   Balanced() (3 levels, 24 by score)     125 + 2·24·27 + 27 = 1,448
+///   Fast() (3 levels, 4 local maxima)      125 + 2·4·27 + 27 = 368.
 /// How they differ from the full grid (examples/fig3, 200 trials per cell, see its README): a
 /// 1° maximum whose coarse ancestors do not rank is never scored. At ~2° parallax the vote is
 /// sharp in rotation, so a 4° lattice (Balanced) says little about where the 1° maximum is:
 /// its best-refined success is within a few points of the full grid's at σ = 0.5 px but up to
-/// ~10 points below at σ = 0, 30-50 % outliers. A 2° lattice (the default) is within the
-/// trial noise of the full grid (±5 points; mostly above it at σ = 0.5) at every outlier rate.
-/// Step 3 lists more candidates than the full grid (no NMS on the coarse levels), so its
+/// ~10 points below at σ = 0, 30-50 % outliers. The default's 2° lattice, refining its 24
+/// best local maxima (NMS spreads them over distinct modes; by score alone they crowd around
+/// 2-3 outlier clusters at 60-70 % outliers), is at or above the full grid in 11 of the 14
+/// Fig. 3 cells (up to +8.5 points) and at most 3.5 points below in the other three (60-70 %
+/// outliers, within the trial noise).
+/// Step 3 lists more candidates than the full grid (h1 0.5, NMS over scored cells only), so its
 /// step-3 row is not comparable one to one.
 /// Level 0 must fit PoseSearchCore::kMaxSparseCells (1,536), else OutOfRange: the default's
 /// 2-step lattice covers regions up to ±11 steps per axis (11³ = 1,331 cells; ±12 has 13³);
@@ -89,20 +92,22 @@ struct CoarseToFineConfig {
   std::uint8_t refined_blocks = 1;
   /// Matches voting on the levels above the last (an evenly spread subset; 0 or ≥ N: all) [-].
   std::uint8_t coarse_points = 0;
-  /// Pick each level's best cells among its local maxima (NMS over one spacing, true) or by
-  /// score alone (false: neighbouring cells can all be refined) [-].
-  bool coarse_nms = false;
+  /// Pick each level's best cells among its local maxima (NMS over one spacing, true; level 0
+  /// by index neighbours, LatticeNms) or by score alone (false: neighbouring cells can all be
+  /// refined) [-].
+  bool coarse_nms = true;
   float coarse_bin_scale = 1.5f;  ///< bin width factor per doubling of the spacing, 1..4 [-]
   /// Parallax-floor (zero_parallax_steps) factor per doubling of the spacing, 0..4 [-].
   float coarse_zero_parallax_scale = 1.0f;
   /// Step-3 threshold h1 on the last level's cells, [0, 1) (0: PoseSearchConfig::h1) [-].
   float final_h1 = 0.5f;
 
-  /// The 4° lattice of session 2: 3 levels, otherwise the defaults. At most 1,448 rotations
-  /// on ±10°; up to ~10 points below the full grid's best refined at σ = 0.
+  /// Session 2's default: the 4° lattice (3 levels), best cells by score alone. At most 1,448
+  /// rotations on ±10°; up to ~10 points below the full grid's best refined at σ = 0.
   static CoarseToFineConfig Balanced() {
     CoarseToFineConfig c;
     c.levels = 3;
+    c.coarse_nms = false;
     return c;
   }
 

@@ -76,6 +76,14 @@ void SparseNms(const PoseSearchCore::Scored* cells, std::size_t n, std::int32_t 
                float threshold, PoseSearchCore::Scored* best, std::size_t* count,
                std::size_t cap) {
   *count = 0;
+  if (radius == 0) {
+    // The lists hold distinct cells (each level scores a cell once), so nothing is in range:
+    // top-K by score alone, in O(n·cap) instead of the O(n²) scan below.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (static_cast<float>(cells[i].score) > threshold) InsertTopK(cells[i], best, count, cap);
+    }
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (!(static_cast<float>(cells[i].score) > threshold)) continue;
     bool is_max = true;
@@ -90,6 +98,32 @@ void SparseNms(const PoseSearchCore::Scored* cells, std::size_t n, std::int32_t 
       }
     }
     if (is_max) InsertTopK(cells[i], best, count, cap);
+  }
+}
+
+void LatticeNms(const PoseSearchCore::Scored* cells, const std::int32_t dims[3], float threshold,
+                PoseSearchCore::Scored* best, std::size_t* count, std::size_t cap) {
+  *count = 0;
+  for (std::int32_t a = 0; a < dims[0]; ++a) {
+    for (std::int32_t b = 0; b < dims[1]; ++b) {
+      for (std::int32_t c = 0; c < dims[2]; ++c) {
+        const std::int32_t i = (a * dims[1] + b) * dims[2] + c;
+        if (!(static_cast<float>(cells[i].score) > threshold)) continue;
+        bool is_max = true;
+        for (std::int32_t d = 0; d < 27 && is_max; ++d) {
+          const std::int32_t na = a + d / 9 - 1, nb = b + d / 3 % 3 - 1, nc = c + d % 3 - 1;
+          if (d == 13 || na < 0 || nb < 0 || nc < 0 || na >= dims[0] || nb >= dims[1] ||
+              nc >= dims[2]) {
+            continue;
+          }
+          const std::int32_t j = (na * dims[1] + nb) * dims[2] + nc;
+          if (Better(cells[j], static_cast<std::uint32_t>(j), cells[i], static_cast<std::uint32_t>(i))) {
+            is_max = false;
+          }
+        }
+        if (is_max) InsertTopK(cells[i], best, count, cap);
+      }
+    }
   }
 }
 

@@ -26,10 +26,16 @@ void InsertTopK(const PoseSearchCore::Scored& s, PoseSearchCore::Scored* best, s
 
 /// Local maxima over a sparse list with Chebyshev radius `radius` [fine steps] and score
 /// > threshold: a cell survives if no other cell in range has a higher score (ties: the
-/// earlier one wins); the survivors go through InsertTopK.
+/// earlier one wins); the survivors go through InsertTopK. The cells' offsets must be distinct
+/// (every list of a search is: each level scores a cell once).
 void SparseNms(const PoseSearchCore::Scored* cells, std::size_t n, std::int32_t radius,
                float threshold, PoseSearchCore::Scored* best, std::size_t* count,
                std::size_t cap);
+/// SparseNms for a list that is a whole box lattice of dims[0] × dims[1] × dims[2] cells in
+/// lexicographic order (the coarse-to-fine level 0), with the radius one lattice spacing: the
+/// 26 index neighbours are exactly the cells in range, so this is SparseNms in O(26·n).
+void LatticeNms(const PoseSearchCore::Scored* cells, const std::int32_t dims[3], float threshold,
+                PoseSearchCore::Scored* best, std::size_t* count, std::size_t cap);
 
 /// Median angle between q1 and R q2 over the masked points [rad] (0 if none).
 float MedianParallax(const BearingSet& bearings, std::uint64_t mask, const Mat3f& R);
