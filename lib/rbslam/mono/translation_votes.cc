@@ -6,7 +6,8 @@
 
 #include "rbslam/geometry/numeric.h"
 
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
+    defined(__OPTIMIZE__)
 #include <immintrin.h>
 #endif
 
@@ -54,7 +55,9 @@ namespace {
 // selects) and blocked by kVoteBlock with zero-padded inputs, so the compiler vectorises it
 // without a scalar epilogue. On x86-64 Linux (GCC) it is also compiled for AVX2 and AVX-512
 // and the best version is picked once at run time; elsewhere it is the baseline ISA's code.
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
+// Optimised builds only: unoptimised, the intrinsics spill every vector (a ~13 KB frame).
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
+    defined(__OPTIMIZE__)
 #define RBSLAM_VOTE_MULTIVERSION 1
 #endif
 
@@ -257,8 +260,8 @@ VotePeak TranslationVotes::VotePairs(const NormalSet& normals, std::uint16_t* pa
   const std::int32_t skip_bin = 3 * side_ * side_;
   const std::int32_t pairs = PairBins(normals, side_, pair_bins);
 
-  // Pass 2: count, tracking the running peak (the final peak is the running maximum). Pass 3:
-  // clear exactly the touched bins, so the table is all-zero again at the end.
+  // Pass 2: count, tracking the running peak (the final peak is the running maximum). Then
+  // clear, so the table is all-zero again at the end.
   VotePeak peak;
   const std::uint16_t skip16 = static_cast<std::uint16_t>(skip_bin);
   for (std::int32_t k = 0; k < pairs; ++k) {

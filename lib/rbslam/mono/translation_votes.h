@@ -12,11 +12,12 @@
 // point explained by R alone (|n_i| tiny: its plane, hence t, is undefined); never a peak.
 //
 // The table stays all-zero between calls: VotePairs increments the bins it touches (tracking
-// the running peak) and then clears exactly those (no per-rotation clearing of the table).
+// the running peak) and then clears them: exactly the touched bins, or the whole table by
+// memset when that writes fewer bytes than one store per pair would.
 // Kernel: pass 1 computes all pair bins branch-free in blocks of kVoteBlock over zero-padded
 // arrays (auto-vectorised; on x86-64 Linux (GCC) also built for AVX2 and, by hand with 512-bit
 // intrinsics, for AVX-512, dispatched with __builtin_cpu_supports; every version gives the same
-// bins bit for bit); pass 2 is the scalar histogram.
+// bins bit for bit; optimised builds only); pass 2 is the scalar histogram.
 // Size: 24,612 bytes (3·64² + 16 uint16 counts + the side).
 #pragma once
 
