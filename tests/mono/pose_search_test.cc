@@ -114,6 +114,7 @@ TEST_CASE("TranslationVotes: the dispatched vote kernel gives the portable kerne
   // On x86-64 hosts with AVX-512 this checks the hand-written 512-bit kernel (else AVX2 or the
   // portable code against itself): same bins bit for bit, skip bins included.
   static TranslationVotes votes;
+  MESSAGE("vote kernel on this CPU: " << doctest::String(internal::PairBinsIsa()));
   constexpr int kMax = 64;
   static float x[kMax + kVotePad], y[kMax + kVotePad], z[kMax + kVotePad], sq[kMax + kVotePad];
   static std::int32_t zero[kMax + kVotePad];
@@ -168,35 +169,54 @@ TEST_CASE("TranslationVotes: the dispatched vote kernel gives the portable kerne
 
 TEST_CASE("Coarse-to-fine NMS: LatticeNms equals SparseNms on a lattice; radius 0 is top-K") {
   using Scored = PoseSearchCore::Scored;
-  // A 5 × 3 × 4 lattice at spacing 4 half-steps whose last node on axis 0 is clamped 2 closer
-  // (as at a region's edge); scores 0..5 so that ties are frequent.
-  constexpr std::int32_t kSpacing = 4;
-  const std::int32_t dims[3] = {5, 3, 4};
-  static Scored cells[60];
+  // Level-0 lists built as SearchCoarseToFine builds them (offsets in half steps, the outer
+  // node of each axis clamped to the region), for several levels and uneven half counts
+  // (0 included); scores 0..5 so that ties are frequent.
+  static Scored cells[PoseSearchCore::kMaxSparseCells];
   static Scored lattice_best[64];
   static Scored sparse_best[64];
   Pcg32 rng(21);
-  for (int trial = 0; trial < 50; ++trial) {
+  int lists = 0;
+  int clamped_lists = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const std::int32_t levels = 2 + trial % 3;
+    const std::int32_t top = 1 << (levels - 1);
+    std::int32_t half[3];
+    std::int32_t dims[3];
+    for (int k = 0; k < 3; ++k) {
+      half[k] = static_cast<std::int32_t>(rng.NextU32() % 12u);
+      dims[k] = 2 * ((half[k] + top / 2 - 1) / top) + 1;
+    }
+    if (dims[0] * dims[1] * dims[2] > static_cast<std::int32_t>(PoseSearchCore::kMaxSparseCells)) {
+      continue;
+    }
     int n = 0;
+    bool clamped = false;
     for (std::int32_t a = 0; a < dims[0]; ++a) {
       for (std::int32_t b = 0; b < dims[1]; ++b) {
         for (std::int32_t c = 0; c < dims[2]; ++c) {
+          const std::int32_t idx[3] = {a, b, c};
           Scored& cell = cells[n++];
-          cell.offset[0] = static_cast<std::int16_t>(a * kSpacing - (a == 4 ? 2 : 0));
-          cell.offset[1] = static_cast<std::int16_t>(b * kSpacing);
-          cell.offset[2] = static_cast<std::int16_t>(c * kSpacing);
+          for (int k = 0; k < 3; ++k) {
+            const std::int32_t v = (idx[k] - dims[k] / 2) * top * 2;
+            const std::int32_t h = half[k] * 2;
+            clamped = clamped || v > h || v < -h;
+            cell.offset[k] = static_cast<std::int16_t>(std::min(std::max(v, -h), h));
+          }
           cell.score = static_cast<std::uint16_t>(rng.NextU32() % 6u);
         }
       }
     }
+    ++lists;
+    if (clamped) ++clamped_lists;
     for (std::size_t cap : {std::size_t{4}, std::size_t{64}}) {
       std::size_t n_lattice = 0;
       std::size_t n_sparse = 0;
       const float threshold = trial % 2 == 0 ? 0.0f : 2.5f;
       internal::LatticeNms(cells, dims, threshold, lattice_best, &n_lattice, cap);
-      internal::SparseNms(cells, 60, kSpacing, threshold, sparse_best, &n_sparse, cap);
+      internal::SparseNms(cells, static_cast<std::size_t>(n), top * 2, threshold, sparse_best,
+                          &n_sparse, cap);
       REQUIRE(n_lattice == n_sparse);
-      CHECK(n_lattice >= 1);
       for (std::size_t k = 0; k < n_lattice; ++k) {
         CHECK(lattice_best[k].score == sparse_best[k].score);
         for (int axis = 0; axis < 3; ++axis) {
@@ -205,10 +225,11 @@ TEST_CASE("Coarse-to-fine NMS: LatticeNms equals SparseNms on a lattice; radius 
       }
       // Radius 0 (distinct cells): the `cap` best cells above the threshold by score, ties in
       // list order, i.e. a stable sort.
-      internal::SparseNms(cells, 60, 0, threshold, sparse_best, &n_sparse, cap);
+      internal::SparseNms(cells, static_cast<std::size_t>(n), 0, threshold, sparse_best,
+                          &n_sparse, cap);
       std::size_t want = 0;
-      for (std::uint16_t score = 5;; --score) {
-        for (int i = 0; i < 60 && want < cap; ++i) {
+      for (std::int32_t score = 5; score >= 0; --score) {
+        for (int i = 0; i < n && want < cap; ++i) {
           if (cells[i].score != score || !(static_cast<float>(score) > threshold)) continue;
           REQUIRE(want < n_sparse);
           CHECK(sparse_best[want].offset[0] == cells[i].offset[0]);
@@ -216,11 +237,12 @@ TEST_CASE("Coarse-to-fine NMS: LatticeNms equals SparseNms on a lattice; radius 
           CHECK(sparse_best[want].offset[2] == cells[i].offset[2]);
           ++want;
         }
-        if (score == 0) break;
       }
       CHECK(want == n_sparse);
     }
   }
+  CHECK(lists > 100);
+  CHECK(clamped_lists > 20);  // the clamped outer nodes were exercised
 }
 
 TEST_CASE("RotationGrid and search regions") {

@@ -123,6 +123,7 @@ Status PoseSearchCore::SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f
                                   ? c2f.last_level_cells
                                   : c2f.cells_per_level;
     if (level == 1 && c2f.coarse_nms) {
+      RBSLAM_ASSERT(n_cur == static_cast<std::size_t>(dims0[0] * dims0[1] * dims0[2]));
       LatticeNms(cur, dims0, 0.0f, best, &n_best, cells);  // SparseNms, radius prev_spacing
     } else {
       SparseNms(cur, n_cur, c2f.coarse_nms ? prev_spacing : 0, 0.0f, best, &n_best, cells);

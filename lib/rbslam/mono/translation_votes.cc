@@ -53,9 +53,10 @@ namespace {
 
 // Pass 1 of VotePairs: the bin of every pair (Eq. 5). Branch-free (masks and arithmetic
 // selects) and blocked by kVoteBlock with zero-padded inputs, so the compiler vectorises it
-// without a scalar epilogue. On x86-64 Linux (GCC) it is also compiled for AVX2 and AVX-512
-// and the best version is picked once at run time; elsewhere it is the baseline ISA's code.
-// Optimised builds only: unoptimised, the intrinsics spill every vector (a ~13 KB frame).
+// without a scalar epilogue. On x86-64 Linux (GCC) it is also compiled for AVX2, and an
+// AVX-512 intrinsics kernel (PairBinsAvx512) does the same operations by hand; the best version
+// is picked once at run time; elsewhere it is the baseline ISA's code. Optimised builds only:
+// unoptimised, the intrinsics spill every vector (a ~13 KB frame).
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
     defined(__OPTIMIZE__)
 #define RBSLAM_VOTE_MULTIVERSION 1
@@ -148,8 +149,10 @@ RBSLAM_AVX512 __m512i Cell512(__m512 x, __m512 half_side, __m512i last_cell) {
 #undef RBSLAM_AVX512
 
 // AVX-512 by hand: GCC vectorises the portable body for AVX-512 with 256-bit vectors only.
-// The same operations in the same order as PairBinsBody (no FMA: -ffp-contract=off there),
-// so the bins are bit-identical (tested against PairBinsPortable).
+// The same operations in the same order as PairBinsBody, so the bins are bit-identical (tested
+// against PairBinsPortable). That relies on -ffp-contract=off (RBSLAM_SAME_BITS, set for the
+// whole core by cmake/RbslamOptions.cmake): GCC lowers _mm512_mul_ps / _mm512_add_ps to plain
+// vector operators, which a build with contraction on could fuse here but not in the body.
 __attribute__((target("avx512f"))) std::int32_t PairBinsAvx512(const NormalSet& normals,
                                                                std::int32_t side,
                                                                std::uint16_t* pair_bins) {
@@ -272,8 +275,8 @@ VotePeak TranslationVotes::VotePairs(const NormalSet& normals, std::uint16_t* pa
       peak.bin = b;
     }
   }
-  // Clear: the whole table when that is fewer bytes than one scalar store per pair (a vector
-  // memset writes ~32 bytes per store), else exactly the touched bins.
+  // Clear: the whole table by memset when its ~32-byte stores are fewer than one scalar store
+  // per pair (32·pairs > table bytes), else exactly the touched bins.
   const std::uint32_t table_bytes = static_cast<std::uint32_t>(skip_bin + kVoteBlock) * 2u;
   if (static_cast<std::uint32_t>(pairs) * 32u > table_bytes) {
     std::memset(counts_, 0, table_bytes);

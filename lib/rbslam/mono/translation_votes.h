@@ -13,7 +13,7 @@
 //
 // The table stays all-zero between calls: VotePairs increments the bins it touches (tracking
 // the running peak) and then clears them: exactly the touched bins, or the whole table by
-// memset when that writes fewer bytes than one store per pair would.
+// memset when that takes fewer (~32-byte) stores than one store per pair would.
 // Kernel: pass 1 computes all pair bins branch-free in blocks of kVoteBlock over zero-padded
 // arrays (auto-vectorised; on x86-64 Linux (GCC) also built for AVX2 and, by hand with 512-bit
 // intrinsics, for AVX-512, dispatched with __builtin_cpu_supports; every version gives the same
