@@ -160,32 +160,45 @@ void CheckLookAheadDraws(const double* hist, const double* exact, const double* 
   CHECK(mean_z == doctest::Approx(evidence).epsilon(0.05));
 }
 
-TEST_CASE("LP with k = 3 draws from the exact look-ahead posterior; Z_k is unbiased") {
-  // From cell 2 the reachable cells are 2 (colour 0), 3 (colour 2), 4 (colour 1): z_t = 1 alone
-  // prefers 4, the future scans (0, 0, 2) shift mass to cells whose successors fit them.
-  const int z[] = {1, 0, 0, 2};
-  const RingModel model{z};
-  Pcg32 rng(5);
+// kRuns k = 3 draws from cell 2 with the observations z = (1, 0, 0, 2) by `sample(rng)`, under
+// the no-heap guard, checked by CheckLookAheadDraws; `tally(res)` sees every result.
+template <class Sample, class Tally>
+void CheckK3Draws(std::uint64_t seed, Sample sample, Tally tally) {
+  static const int z[] = {1, 0, 0, 2};
+  Pcg32 rng(seed);
   double exact[kCells];
   const double evidence = ExactProposal(2, z, 3, exact);
   double one_step[kCells];
   ExactProposal(2, z, 0, one_step);
   double hist[kCells] = {};
   double mean_z = 0.0;
-  int resamplings = 0;
   {
     test::NoHeapScope guard;
     for (int r = 0; r < kRuns; ++r) {
-      const LookAheadResult<int> res = SampleLookAhead(model, 2, 3, 100, 0.5f, storage.scratch(), rng);
+      const LookAheadResult<int> res = sample(z, rng);
       hist[res.sample] += 1.0 / kRuns;
       mean_z += std::exp(static_cast<double>(res.log_evidence)) / kRuns;
-      resamplings += res.resamplings;
+      tally(res);
     }
   }
+  CHECK(test::AllocationsWhileArmed() == 0);
+  CheckLookAheadDraws(hist, exact, one_step, mean_z, evidence);
+}
+
+TEST_CASE("LP with k = 3 draws from the exact look-ahead posterior; Z_k is unbiased") {
+  // From cell 2 the reachable cells are 2 (colour 0), 3 (colour 2), 4 (colour 1): z_t = 1 alone
+  // prefers 4, the future scans (0, 0, 2) shift mass to cells whose successors fit them.
+  int resamplings = 0;
+  CheckK3Draws(
+      5,
+      [](const int* z, Pcg32& rng) {
+        const RingModel model{z};
+        return SampleLookAhead(model, 2, 3, 100, 0.5f, storage.scratch(), rng);
+      },
+      [&resamplings](const LookAheadResult<int>& res) { resamplings += res.resamplings; });
   // The localisation filter resampled along the way, so the back-propagation through the
   // ancestry (Eq. 9) was exercised, not just per-particle weights.
   CHECK(resamplings > kRuns / 2);
-  CheckLookAheadDraws(hist, exact, one_step, mean_z, evidence);
 }
 
 // Observations z_1..z_T; start known (cell 0). Mapping particles step t = 1..T-k with
@@ -309,30 +322,17 @@ TEST_CASE("Guided LP with k = 0: the one-step localisation proposal and an unbia
 }
 
 TEST_CASE("Guided LP with k = 3 draws from the exact look-ahead posterior; Z_k is unbiased") {
-  const int z[] = {1, 0, 0, 2};
-  GuidedRingModel model;
-  model.z = z;
-  model.no_guide_step = 2;  // one step falls back to the motion model
-  Pcg32 rng(23);
-  double exact[kCells];
-  const double evidence = ExactProposal(2, z, 3, exact);
-  double one_step[kCells];
-  ExactProposal(2, z, 0, one_step);
-  double hist[kCells] = {};
-  double mean_z = 0.0;
   int guided = 0;
-  {
-    test::NoHeapScope guard;
-    for (int r = 0; r < kRuns; ++r) {
-      const LookAheadResult<int> res =
-          SampleLookAheadGuided(model, 2, 3, 100, 0.5f, 0.1f, storage.scratch(), rng);
-      hist[res.sample] += 1.0 / kRuns;
-      mean_z += std::exp(static_cast<double>(res.log_evidence)) / kRuns;
-      guided += res.guided_steps;
-    }
-  }
+  CheckK3Draws(
+      23,
+      [](const int* z, Pcg32& rng) {
+        GuidedRingModel model;
+        model.z = z;
+        model.no_guide_step = 2;  // one step falls back to the motion model
+        return SampleLookAheadGuided(model, 2, 3, 100, 0.5f, 0.1f, storage.scratch(), rng);
+      },
+      [&guided](const LookAheadResult<int>& res) { guided += res.guided_steps; });
   CHECK(guided == 3 * kRuns);  // steps 0, 1 and 3
-  CheckLookAheadDraws(hist, exact, one_step, mean_z, evidence);
 }
 
 TEST_CASE("Guided LP filter on the ring: weighted particles match the exact smoothed posterior") {
