@@ -230,9 +230,20 @@ __attribute__((target("avx2,fma"))) std::int32_t PairBinsAvx2(const NormalSet& n
 }
 #endif
 
+// The pass-1 version for this CPU: 2 AVX-512, 1 AVX2, 0 the portable body (decided once).
+int VoteIsa() {
+#if defined(RBSLAM_VOTE_MULTIVERSION)
+  static const int isa =
+      __builtin_cpu_supports("avx512f") ? 2 : (__builtin_cpu_supports("avx2") ? 1 : 0);
+  return isa;
+#else
+  return 0;
+#endif
+}
+
 std::int32_t PairBins(const NormalSet& normals, std::int32_t side, std::uint16_t* bins) {
 #if defined(RBSLAM_VOTE_MULTIVERSION)
-  static const int isa = __builtin_cpu_supports("avx512f") ? 2 : (__builtin_cpu_supports("avx2") ? 1 : 0);
+  const int isa = VoteIsa();
   if (isa == 2) return PairBinsAvx512(normals, side, bins);
   if (isa == 1) return PairBinsAvx2(normals, side, bins);
 #endif
@@ -251,11 +262,9 @@ std::int32_t PairBinsDispatched(const NormalSet& normals, std::int32_t side,
   return PairBins(normals, side, pair_bins);
 }
 const char* PairBinsIsa() {
-#if defined(RBSLAM_VOTE_MULTIVERSION)
-  if (__builtin_cpu_supports("avx512f")) return "avx512f (intrinsics)";
-  if (__builtin_cpu_supports("avx2")) return "avx2 (auto-vectorised)";
-#endif
-  return "baseline (auto-vectorised)";
+  const char* const names[] = {"baseline (auto-vectorised)", "avx2 (auto-vectorised)",
+                               "avx512f (intrinsics)"};
+  return names[VoteIsa()];
 }
 }  // namespace internal
 
