@@ -8,20 +8,20 @@ namespace rbslam {
 namespace {
 
 TEST_CASE("TrajectoryPool: shared ancestors, copy oldest-first, release frees chains") {
-  static TrajectoryPool<8> pool;
+  static GridTrajectoryPool<8> pool;
   pool.Reset();
   test::NoHeapScope guard;
   // a: 0 -> 1 -> 2 ; b branches from 1: 0 -> 1 -> 3
-  TrajectoryNodeId a = pool.Append(kNoNode, Se2f(0.0f, 0.0f, 0.0f), 0).value();
-  const TrajectoryNodeId n1 = pool.Append(a, Se2f(1.0f, 0.0f, 0.0f), 1).value();
+  TrajectoryNodeId a = pool.Append(kNoNode, {Se2f(0.0f, 0.0f, 0.0f), 0}).value();
+  const TrajectoryNodeId n1 = pool.Append(a, {Se2f(1.0f, 0.0f, 0.0f), 1}).value();
   pool.Release(a);  // the particle moves its reference to the new head
   a = n1;
   pool.Retain(a);   // b copies a (resampling)
   TrajectoryNodeId b = a;
-  const TrajectoryNodeId a2 = pool.Append(a, Se2f(2.0f, 0.0f, 0.0f), 2).value();
+  const TrajectoryNodeId a2 = pool.Append(a, {Se2f(2.0f, 0.0f, 0.0f), 2}).value();
   pool.Release(a);
   a = a2;
-  const TrajectoryNodeId b2 = pool.Append(b, Se2f(2.0f, 1.0f, 0.0f), 2).value();
+  const TrajectoryNodeId b2 = pool.Append(b, {Se2f(2.0f, 1.0f, 0.0f), 2}).value();
   pool.Release(b);
   b = b2;
   CHECK(pool.in_use() == 4);
@@ -43,12 +43,12 @@ TEST_CASE("TrajectoryPool: shared ancestors, copy oldest-first, release frees ch
 }
 
 TEST_CASE("TrajectoryPool: exhaustion returns ResourceExhausted") {
-  static TrajectoryPool<2> pool;
+  static GridTrajectoryPool<2> pool;
   pool.Reset();
   test::NoHeapScope guard;
-  const TrajectoryNodeId a = pool.Append(kNoNode, Se2f(), 0).value();
-  const TrajectoryNodeId b = pool.Append(a, Se2f(), 1).value();
-  CHECK(pool.Append(b, Se2f(), 2).status() == Status::ResourceExhausted());
+  const TrajectoryNodeId a = pool.Append(kNoNode, {Se2f(), 0}).value();
+  const TrajectoryNodeId b = pool.Append(a, {Se2f(), 1}).value();
+  CHECK(pool.Append(b, {Se2f(), 2}).status() == Status::ResourceExhausted());
   pool.Release(a);
   CHECK(pool.in_use() == 2);  // a still referenced by b
   pool.Release(b);

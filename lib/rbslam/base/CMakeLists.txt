@@ -11,6 +11,8 @@ rbslam_add_module(base SOURCES
   static_vector.h
   status.cc
   status.h
+  trajectory_tree.cc
+  trajectory_tree.h
 )
 # Random draws and resampling give the same bits on every target: no fused multiply-add.
 # random.cc and resampling.cc rely on -ffp-contract=off, which rbslam_strict sets for every target.

@@ -23,7 +23,6 @@ rbslam_add_module(grid SOURCES
   scan_integration.h
   scan_matcher.cc
   scan_matcher.h
-  trajectory_pool.cc
   trajectory_pool.h
   DEPS rbslam_base rbslam_geometry
 )

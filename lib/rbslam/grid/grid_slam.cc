@@ -296,7 +296,7 @@ void GridSlamCore::ProcessOldest(int look_ahead_steps) {
   for (int i = 0; i < particle_count_; ++i) {
     GridParticle& p = storage_.particles[static_cast<std::size_t>(i)];
     const Result<TrajectoryNodeId> node =
-        storage_.trajectories->Append(p.trajectory, p.world_T_robot, scan.scan_index);
+        storage_.trajectories->Append(p.trajectory, {p.world_T_robot, scan.scan_index});
     if (node.ok()) {
       if (p.trajectory != kNoNode) storage_.trajectories->Release(p.trajectory);
       p.trajectory = node.value();

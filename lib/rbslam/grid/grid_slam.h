@@ -99,7 +99,7 @@ static_assert(sizeof(PendingScan) <= 40, "PendingScan budget: 40 bytes");
 /// Pointers to the storage of a GridSlam<Config> (see there).
 struct GridSlamStorage {
   PatchPoolBase* pool;
-  TrajectoryPoolBase* trajectories;
+  GridTrajectoryPoolBase* trajectories;
   Span<GridParticle> particles;
   Span<OccupancyGrid> maps;
   Span<std::uint16_t> tables;         ///< particles * table_patches ids.
@@ -154,7 +154,7 @@ class GridSlamCore {
   [[nodiscard]] const OccupancyGrid& map(int i) const;
   [[nodiscard]] const OccupancyGrid& best_map() const { return map(best_); }
   [[nodiscard]] TrajectoryNodeId trajectory_head(int i) const { return particle(i).trajectory; }
-  [[nodiscard]] const TrajectoryPoolBase& trajectories() const { return *storage_.trajectories; }
+  [[nodiscard]] const GridTrajectoryPoolBase& trajectories() const { return *storage_.trajectories; }
   [[nodiscard]] const PatchPoolBase& patch_pool() const { return *storage_.pool; }
   /// Particle i's poses oldest-first (the newest out.size() if longer). Returns the count.
   int CopyTrajectory(int i, Span<TrajectoryPoint> out) const;
@@ -204,7 +204,7 @@ template <class Config>
 struct GridSlamArrays {
   static constexpr int kRing = Config::kMaxLookAhead + 1;
   PatchPool<Config::kPoolPatches> a_pool;
-  TrajectoryPool<Config::kTrajectoryNodes> a_trajectories;
+  GridTrajectoryPool<Config::kTrajectoryNodes> a_trajectories;
   GridParticle a_particles[static_cast<std::size_t>(Config::kParticles)];
   OccupancyGrid a_maps[static_cast<std::size_t>(Config::kParticles)];
   std::uint16_t a_tables[static_cast<std::size_t>(Config::kParticles) * Config::kTablePatches];
