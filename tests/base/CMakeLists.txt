@@ -5,6 +5,7 @@ rbslam_add_test_suite(base SOURCES
   random_test.cc
   resampling_test.cc
   ring_buffer_test.cc
+  shared_pool_test.cc
   span_test.cc
   static_vector_test.cc
   status_test.cc

@@ -7,6 +7,8 @@ rbslam_add_module(base SOURCES
   resampling.cc
   resampling.h
   ring_buffer.h
+  shared_pool.cc
+  shared_pool.h
   span.h
   static_vector.h
   status.cc

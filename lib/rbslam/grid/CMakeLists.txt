@@ -15,7 +15,6 @@ rbslam_add_module(grid SOURCES
   occupancy_grid.h
   odometry_model.cc
   odometry_model.h
-  patch_pool.cc
   patch_pool.h
   proposal_gaussians.cc
   proposal_gaussians.h

@@ -1,5 +1,6 @@
 // PatchPool: a fixed pool of reference-counted map patches shared by every particle's grid
-// (copy-on-write). A patch is kPatchSide x kPatchSide log-odds cells (int8, see log_odds.h).
+// (copy-on-write), on rbslam/base/shared_pool.h. A patch is kPatchSide x kPatchSide log-odds
+// cells (int8, see log_odds.h).
 //
 //   * Allocate() hands out a zeroed ("unknown") patch with one reference.
 //   * Retain()/Release() count the particles' tables that point at a patch; the patch returns
@@ -9,12 +10,13 @@
 //
 // PatchPoolBase is size-erased (pointers into the storage of PatchPool<N>), so every algorithm
 // exists once whatever the capacity.
-// Size: PatchPool<N> = N * (1024 + 2 + 2) bytes + ~40 (N = 4096: ~4.1 MB).
+// Size: PatchPool<N> = N * (1024 + 2 + 2) bytes + ~48 (N = 4096: ~4.1 MB).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "rbslam/base/shared_pool.h"
 #include "rbslam/base/status.h"
 
 namespace rbslam {
@@ -24,51 +26,29 @@ constexpr int kPatchSide = 32;
 constexpr int kPatchShift = 5;  ///< log2(kPatchSide)
 constexpr int kPatchCells = kPatchSide * kPatchSide;
 /// Patch id meaning "not allocated" (reads as unknown).
-constexpr std::uint16_t kNoPatch = 0xFFFFu;
+constexpr std::uint16_t kNoPatch = kNoSharedItem;
 /// Largest pool a 16-bit patch id can address.
-constexpr int kMaxPoolPatches = 0xFFFF;
+constexpr int kMaxPoolPatches = kMaxSharedItems;
 
-class PatchPoolBase {
+/// One patch's cells. Size: 1024 bytes.
+struct PatchCells {
+  std::int8_t cells[kPatchCells];  ///< log-odds, row-major [-]
+};
+static_assert(sizeof(PatchCells) == kPatchCells, "PatchCells: 1 byte per cell");
+
+class PatchPoolBase : public SharedPoolOf<PatchCells> {
  public:
-  PatchPoolBase(const PatchPoolBase&) = delete;
-  PatchPoolBase& operator=(const PatchPoolBase&) = delete;
-
-  [[nodiscard]] int capacity() const { return capacity_; }
-  [[nodiscard]] int free_count() const { return free_count_; }
-  [[nodiscard]] int in_use() const { return capacity_ - free_count_; }
-  /// Largest in_use() seen since construction or ResetPeak().
-  [[nodiscard]] int peak_in_use() const { return peak_in_use_; }
-  void ResetPeak() { peak_in_use_ = in_use(); }
-
-  /// A zeroed patch with refcount 1, or ResourceExhausted.
-  [[nodiscard]] Result<std::uint16_t> Allocate();
-  /// A copy of patch `id` with refcount 1, or ResourceExhausted (`id` untouched).
-  [[nodiscard]] Result<std::uint16_t> Clone(std::uint16_t id);
-  void Retain(std::uint16_t id);
-  /// Drops one reference; the patch is freed when none remain.
-  void Release(std::uint16_t id);
-
-  [[nodiscard]] std::uint16_t refcount(std::uint16_t id) const;
   [[nodiscard]] const std::int8_t* cells(std::uint16_t id) const {
-    return cells_ + static_cast<std::size_t>(id) * kPatchCells;
+    return static_cast<const PatchCells*>(bytes(id))->cells;
   }
-  [[nodiscard]] std::int8_t* mutable_cells(std::uint16_t id);
-
-  /// Frees every patch (all tables pointing into the pool become invalid).
-  void Reset();
+  /// Cells of an unshared patch (asserts refcount == 1).
+  [[nodiscard]] std::int8_t* mutable_cells(std::uint16_t id) { return mutable_get(id).cells; }
 
  protected:
-  PatchPoolBase(std::int8_t* cells, std::uint16_t* refcounts, std::uint16_t* free_list,
-                int capacity);
+  PatchPoolBase(PatchCells* cells, std::uint16_t* refcounts, std::uint16_t* free_list,
+                int capacity)
+      : SharedPoolOf<PatchCells>(cells, refcounts, free_list, capacity) {}
   ~PatchPoolBase() = default;
-
- private:
-  std::int8_t* cells_;         ///< capacity_ * kPatchCells log-odds cells.
-  std::uint16_t* refcounts_;   ///< Per patch; 0 = free.
-  std::uint16_t* free_list_;   ///< Stack of free ids, top at free_count_ - 1.
-  int capacity_;
-  int free_count_ = 0;
-  int peak_in_use_ = 0;
 };
 
 template <int kPatches>
@@ -79,10 +59,10 @@ class PatchPool final : public PatchPoolBase {
   PatchPool() : PatchPoolBase(cells_storage_, refcount_storage_, free_storage_, kPatches) {}
 
  private:
-  std::int8_t cells_storage_[static_cast<std::size_t>(kPatches) * kPatchCells];
+  PatchCells cells_storage_[static_cast<std::size_t>(kPatches)];
   std::uint16_t refcount_storage_[static_cast<std::size_t>(kPatches)];
   std::uint16_t free_storage_[static_cast<std::size_t>(kPatches)];
 };
-static_assert(sizeof(PatchPool<1>) <= 1024 + 4 + 48, "PatchPool budget: 1028 B per patch + 48");
+static_assert(sizeof(PatchPool<1>) <= 1024 + 4 + 56, "PatchPool budget: 1028 B per patch + 56");
 
 }  // namespace rbslam
