@@ -1,6 +1,8 @@
 if(RBSLAM_BARE_METAL OR NOT TARGET rbslam::port_file)
   return()
 endif()
+find_package(PNG REQUIRED)   # the fixtures are encoded in the tests (port/file found both)
+find_package(JPEG REQUIRED)
 rbslam_add_test_suite(port_file SOURCES
   carmen_reader_test.cc
   breezy_reader_test.cc
@@ -8,5 +10,6 @@ rbslam_add_test_suite(port_file SOURCES
   writers_test.cc
   real_logs_test.cc
   grid_export_test.cc
-  DEPS rbslam::port_file
+  jpeg_decoder_test.cc
+  DEPS rbslam::port_file PNG::PNG JPEG::JPEG
 )
