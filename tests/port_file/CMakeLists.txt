@@ -11,5 +11,6 @@ rbslam_add_test_suite(port_file SOURCES
   real_logs_test.cc
   grid_export_test.cc
   jpeg_decoder_test.cc
+  image_reader_test.cc
   DEPS rbslam::port_file PNG::PNG JPEG::JPEG
 )
