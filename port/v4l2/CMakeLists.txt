@@ -44,3 +44,8 @@ add_library(rbslam::port_v4l2_testing ALIAS rbslam_port_v4l2_testing)
 target_include_directories(rbslam_port_v4l2_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing)
 target_link_libraries(rbslam_port_v4l2_testing PUBLIC rbslam::port_v4l2 PRIVATE JPEG::JPEG)
 rbslam_strict(rbslam_port_v4l2_testing)
+
+# rbslam_v4l2_probe DEVICE [--frames N --out DIR]: capabilities, formats, frames as PGM.
+add_executable(rbslam_v4l2_probe tools/v4l2_probe.cc)
+target_link_libraries(rbslam_v4l2_probe PRIVATE rbslam::port_v4l2 rbslam::port_v4l2_testing)
+rbslam_relaxed(rbslam_v4l2_probe)

@@ -1,0 +1,31 @@
+# Runs rbslam_v4l2_probe and checks its exit code, its output and the files it wrote.
+#   cmake -DPROBE=<exe> -DARGS="a;b;c" -DEXPECT_RC=<n> -DEXPECT_OUT=<regex>
+#         [-DOUT_DIR=<dir> -DEXPECT_FILES="f1;f2" -DEXPECT_PGM_HEADER=<regex>] -P run_probe.cmake
+# ARGS may contain %OUT_DIR%, replaced by OUT_DIR.
+cmake_minimum_required(VERSION 3.16)
+if(DEFINED OUT_DIR)
+  file(REMOVE_RECURSE "${OUT_DIR}")
+  get_filename_component(_parent "${OUT_DIR}" DIRECTORY)
+  file(MAKE_DIRECTORY "${_parent}")  # the probe creates only the last level
+  string(REPLACE "%OUT_DIR%" "${OUT_DIR}" ARGS "${ARGS}")
+endif()
+execute_process(COMMAND "${PROBE}" ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "rbslam_v4l2_probe ${ARGS}\nexit code ${rc}\nstdout:\n${out}\nstderr:\n${err}")
+if(NOT rc STREQUAL "${EXPECT_RC}")
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}")
+endif()
+if(NOT "${out}${err}" MATCHES "${EXPECT_OUT}")
+  message(FATAL_ERROR "output does not match '${EXPECT_OUT}'")
+endif()
+foreach(f IN LISTS EXPECT_FILES)
+  if(NOT EXISTS "${OUT_DIR}/${f}")
+    message(FATAL_ERROR "missing ${OUT_DIR}/${f}")
+  endif()
+endforeach()
+if(DEFINED EXPECT_PGM_HEADER)
+  list(GET EXPECT_FILES 0 first)
+  file(READ "${OUT_DIR}/${first}" head LIMIT 16)
+  if(NOT head MATCHES "${EXPECT_PGM_HEADER}")
+    message(FATAL_ERROR "${first} starts with '${head}', expected '${EXPECT_PGM_HEADER}'")
+  endif()
+endif()
