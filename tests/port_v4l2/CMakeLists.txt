@@ -7,6 +7,9 @@ rbslam_add_test_suite(port_v4l2 SOURCES
   camera_format_test.cc
   camera_fault_test.cc
   camera_mjpeg_test.cc
+  device_info_test.cc
+  pixel_convert_test.cc
+  fake_device_test.cc
   DEPS rbslam::port_v4l2_testing
 )
 

@@ -73,6 +73,11 @@ TEST_CASE("v4l2 faults: not a V4L2 device, not a capture device, no streaming") 
               f.config().device_caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_READWRITE;
             },
             "V4L2_CAP_STREAMING") == Status::FailedPrecondition());
+  CHECK(OpenWith(
+            [](FakeV4l2Device& f) {
+              f.config().device_caps = V4L2_CAP_VIDEO_CAPTURE_MPLANE | V4L2_CAP_STREAMING;
+            },
+            "multi-planar capture only") == Status::FailedPrecondition());
 }
 
 TEST_CASE("v4l2 faults: format and buffer set-up") {

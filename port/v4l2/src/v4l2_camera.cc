@@ -80,6 +80,7 @@ Status V4l2Camera::FailErrno(int error, const char* what) {
 Status V4l2Camera::Open(const char* device_path, const V4l2Options& options) {
   if (is_open()) return Fail(Status::FailedPrecondition(), "already open (Close first)");
   error_.Clear();
+  path_[0] = '\0';
   if (device_path == nullptr || device_path[0] == '\0' ||
       std::strlen(device_path) >= sizeof(path_)) {
     return Fail(Status::InvalidArgument(), "device path empty or longer than %zu bytes",
@@ -116,9 +117,10 @@ Status V4l2Camera::Open(const char* device_path, const V4l2Options& options) {
 
   Status status = QueryCapabilities(*sys_, fd_, &info_.caps, &error_);
   if (status.ok() && !info_.caps.can_capture()) {
-    status = Fail(Status::FailedPrecondition(),
-                  "not a video capture device (caps 0x%08x, driver %s)", info_.caps.effective_caps,
-                  info_.caps.driver);
+    const bool mplane = (info_.caps.effective_caps & V4L2_CAP_VIDEO_CAPTURE_MPLANE) != 0;
+    status = Fail(Status::FailedPrecondition(), "not a video capture device (caps 0x%08x%s)",
+                  info_.caps.effective_caps,
+                  mplane ? ": multi-planar capture only, not supported" : "");
   }
   if (status.ok() && !info_.caps.can_stream()) {
     status = Fail(Status::FailedPrecondition(),

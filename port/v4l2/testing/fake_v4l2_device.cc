@@ -194,6 +194,13 @@ int FakeV4l2Device::SetFormat(void* arg) {
       size = s;
     }
   }
+  if (config_.stepwise_sizes) {
+    const V4l2FrameSize lo = Sizes().front();
+    const V4l2FrameSize hi = Sizes().back();
+    const std::uint32_t w = std::min(std::max(pix.width, lo.width), hi.width);
+    const std::uint32_t h = std::min(std::max(pix.height, lo.height), hi.height);
+    size = {lo.width + (w - lo.width) / 16 * 16, lo.height + (h - lo.height) / 8 * 8};
+  }
   if (faults_.force_size.width != 0) size = faults_.force_size;
   pix.pixelformat = chosen;
   pix.width = size.width;
@@ -356,8 +363,19 @@ int FakeV4l2Device::Ioctl(int fd, unsigned long request, void* arg) {
       return 0;
     }
     case VIDIOC_ENUM_FRAMESIZES: {
+      if (!config_.enum_framesizes) return -ENOTTY;
       auto* size = static_cast<v4l2_frmsizeenum*>(arg);
       const auto& formats = Formats();
+      if (config_.stepwise_sizes) {
+        if (size->index != 0 ||
+            std::find(formats.begin(), formats.end(), size->pixel_format) == formats.end()) {
+          return -EINVAL;
+        }
+        size->type = V4L2_FRMSIZE_TYPE_STEPWISE;
+        size->stepwise = {Sizes().front().width, Sizes().back().width, 16,
+                          Sizes().front().height, Sizes().back().height, 8};
+        return 0;
+      }
       if (std::find(formats.begin(), formats.end(), size->pixel_format) == formats.end() ||
           size->index >= Sizes().size()) {
         return -EINVAL;

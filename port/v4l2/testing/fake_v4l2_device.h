@@ -38,6 +38,10 @@ struct FakeConfig {
   std::uint32_t device_caps = 0;   ///< QUERYCAP device_caps (0: capture|streaming)
   std::vector<std::uint32_t> formats;  ///< ENUM_FMT order (empty: GREY, YUYV, MJPEG)
   std::vector<V4l2FrameSize> sizes;    ///< discrete sizes (empty: 160x120, 320x240, 640x480)
+  /// ENUM_FRAMESIZES reports one stepwise range sizes.front() .. sizes.back() in steps of
+  /// 16 x 8 px, and S_FMT clamps the request into it (rounded down to a step).
+  bool stepwise_sizes = false;
+  bool enum_framesizes = true;         ///< false: ENUM_FRAMESIZES is not implemented (ENOTTY)
   std::uint32_t stride_padding = 0;    ///< extra bytes at the end of each GREY/YUYV row
   double first_timestamp_s = 1000.0;   ///< timestamp of frame 0 [s]
   double frame_period_s = 1.0 / 30.0;  ///< [s]
