@@ -1,0 +1,74 @@
+# rbslam_mono_eval: trajectory evaluation for monocular SLAM (TUM files, timestamp association,
+# Umeyama Sim(3)/SE(3) alignment, ATE with per-axis spreads, RPE) and the 3-D SVG plotter;
+# rbslam_eval: the command-line tool. Hosted only; may use the standard library.
+if(RBSLAM_BARE_METAL)
+  return()
+endif()
+set(RBSLAM_MONO_EVAL_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/trajectory_io.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/landmark_io.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/associate.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/alignment.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/metrics.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/evaluate.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/svg_plot.cc)
+add_library(rbslam_mono_eval STATIC ${RBSLAM_MONO_EVAL_SOURCES})
+target_include_directories(rbslam_mono_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rbslam_mono_eval PUBLIC rbslam::base rbslam::geometry)
+rbslam_relaxed(rbslam_mono_eval)
+
+add_executable(rbslam_eval src/eval_main.cc)
+target_link_libraries(rbslam_eval PRIVATE rbslam_mono_eval)
+rbslam_relaxed(rbslam_eval)
+
+if(RBSLAM_BUILD_TESTS)
+  # Each case runs the CLI through two_view's check_cli.cmake: exit code + a regex on the output.
+  set(_data ${PROJECT_SOURCE_DIR}/tests/mono_eval/data)
+  function(rbslam_eval_case name expect_rc regex)
+    add_test(NAME eval_${name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_eval>
+                     "-DARGS=${ARGN}" -DEXPECT_RC=${expect_rc} "-DREGEX=${regex}"
+                     -P ${PROJECT_SOURCE_DIR}/examples/two_view/check_cli.cmake)
+  endfunction()
+  # est_sim3.txt = a known similarity (s = 0.5) of gt_circle.txt: ATE 0 after Sim(3).
+  rbslam_eval_case(sim3_exact 0 "scale 2\\.000000.*ATE \\[m\\]: rmse 0\\.0000"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --sim3)
+  rbslam_eval_case(se3_not_exact 0 "scale 1\\.000000.*ATE \\[m\\]: rmse [1-9]"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --se3)
+  rbslam_eval_case(plot 0 "plot: .*eval_plot\\.svg"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --plot ${CMAKE_CURRENT_BINARY_DIR}/eval_plot.svg
+    --landmarks ${_data}/landmarks_cov.txt)
+  rbslam_eval_case(delta_seconds 0 "RPE \\(delta 0\\.5 s, "
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --delta 0.5 --delta-unit s)
+  rbslam_eval_case(bad_row 3 "bad_row\\.txt:4: expected 8 numbers"
+    ${_data}/gt_circle.txt ${_data}/bad_row.txt)
+  rbslam_eval_case(bad_nan 3 "bad_nan\\.txt:3: value 4 is not a finite number"
+    ${_data}/bad_nan.txt ${_data}/est_sim3.txt)
+  rbslam_eval_case(bad_text 3 "bad_text\\.txt:2: not a number"
+    ${_data}/gt_circle.txt ${_data}/bad_text.txt)
+  rbslam_eval_case(bad_quaternion 3 "bad_quaternion\\.txt:2: quaternion norm"
+    ${_data}/gt_circle.txt ${_data}/bad_quaternion.txt)
+  rbslam_eval_case(bad_order 3 "bad_order\\.txt:3: timestamp .* is not after"
+    ${_data}/gt_circle.txt ${_data}/bad_order.txt)
+  rbslam_eval_case(missing_file 3 "no_such_file\\.txt: cannot open"
+    ${_data}/gt_circle.txt ${_data}/no_such_file.txt)
+  rbslam_eval_case(too_few 4 "too few associated poses: 2"
+    ${_data}/gt_circle.txt ${_data}/two_poses.txt)
+  rbslam_eval_case(no_overlap 4 "too few associated poses: 0"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --offset 100)
+  rbslam_eval_case(one_file 2 "need exactly two files"
+    ${_data}/gt_circle.txt)
+  rbslam_eval_case(bad_option 2 "unknown option '--frobnicate'"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --frobnicate)
+  rbslam_eval_case(bad_max_dt 2 "--max-dt needs a finite number"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --max-dt nan)
+  rbslam_eval_case(bad_delta_unit 2 "--delta-unit must be"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --delta-unit hours)
+  rbslam_eval_case(bad_delta_frames 2 "--delta in frames must be an integer"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --delta 1.5)
+  rbslam_eval_case(missing_value 2 "--plot needs a value"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --plot)
+  rbslam_eval_case(bad_landmarks 3 "bad_landmarks\\.txt:2: expected 3 or 12"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --landmarks ${_data}/bad_landmarks.txt --plot
+    ${CMAKE_CURRENT_BINARY_DIR}/unused.svg)
+endif()

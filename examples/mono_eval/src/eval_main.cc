@@ -1,0 +1,291 @@
+// rbslam_eval: compares an estimated trajectory with the ground truth (TUM format files):
+// timestamp association, Sim(3) (default, monocular) or SE(3) alignment, ATE with the per-axis
+// error spreads of Tomono's Fig. 4 table, RPE (TUM benchmark), optional SVG plot.
+//
+// Usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S] [--delta N]
+//                    [--delta-unit frames|s] [--no-fallback] [--plot OUT.svg]
+//                    [--landmarks FILE] [--top-axes xy] [--side-axes xz]
+// Exit codes: 0 ok, 2 bad arguments, 3 unreadable file / bad row (file:line) / plot not
+// written, 4 too few associated poses or a degenerate alignment.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "mono_eval/evaluate.h"
+#include "mono_eval/landmark_io.h"
+#include "mono_eval/svg_plot.h"
+
+namespace {
+
+using namespace rbslam;
+using namespace rbslam::mono_eval;
+
+constexpr int kExitOk = 0;
+constexpr int kExitArgs = 2;
+constexpr int kExitFile = 3;
+constexpr int kExitTooFew = 4;
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+void Usage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S]\n"
+               "                   [--delta N] [--delta-unit frames|s] [--no-fallback]\n"
+               "                   [--plot OUT.svg] [--landmarks FILE] [--top-axes xy]\n"
+               "                   [--side-axes xz]\n"
+               "  GT, EST       TUM trajectories: 'timestamp tx ty tz qx qy qz qw' per line\n"
+               "  --sim3        align with scale (default; monocular runs)\n"
+               "  --se3         align without scale\n"
+               "  --max-dt S    association tolerance [s] (default 0.02)\n"
+               "  --offset S    added to the estimate's timestamps [s] (default 0)\n"
+               "  --delta N     RPE step (default 1), in --delta-unit frames (default) or s\n"
+               "  --no-fallback nearly collinear positions are an error instead of taking the\n"
+               "                rotation from the orientations\n"
+               "  --plot F      SVG: top and side views of both trajectories (+ landmarks)\n"
+               "  --landmarks F 'x y z [c11 c12 c13 c21 .. c33]' per line, in the estimate's\n"
+               "                frame (aligned like the trajectory), for the plot\n"
+               "  --top-axes, --side-axes  two of x, y, z for the views (default xy, xz)\n"
+               "exit: 0 ok, 2 bad arguments, 3 unreadable/bad file, 4 too few associated poses\n");
+}
+
+bool ParseNumber(const char* s, double* out) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool ParseAxes(const char* s, int out[2]) {
+  if (std::strlen(s) != 2) return false;
+  for (int k = 0; k < 2; ++k) {
+    if (s[k] < 'x' || s[k] > 'z') return false;
+    out[k] = s[k] - 'x';
+  }
+  return out[0] != out[1];
+}
+
+struct Args {
+  const char* gt = nullptr;
+  const char* est = nullptr;
+  const char* plot = nullptr;
+  const char* landmarks = nullptr;
+  EvalOptions options;
+  int top_axes[2] = {0, 1};
+  int side_axes[2] = {0, 2};
+};
+
+// Returns -1 to go on, else the exit code.
+int ParseArgs(int argc, char** argv, Args* a) {
+  std::vector<const char*> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    const bool has_value = i + 1 < argc;
+    auto need_value = [&]() {
+      if (!has_value) std::fprintf(stderr, "rbslam_eval: %s needs a value\n", s.c_str());
+      return has_value;
+    };
+    if (s == "--help" || s == "-h") {
+      Usage(stdout);
+      return kExitOk;
+    } else if (s == "--sim3") {
+      a->options.align.kind = AlignmentKind::kSim3;
+    } else if (s == "--se3") {
+      a->options.align.kind = AlignmentKind::kSe3;
+    } else if (s == "--no-fallback") {
+      a->options.align.orientation_fallback = false;
+    } else if (s == "--max-dt" || s == "--offset" || s == "--delta") {
+      if (!need_value()) return kExitArgs;
+      double v = 0.0;
+      if (!ParseNumber(argv[++i], &v)) {
+        std::fprintf(stderr, "rbslam_eval: %s needs a finite number, got '%s'\n", s.c_str(),
+                     argv[i]);
+        return kExitArgs;
+      }
+      if (s == "--max-dt") {
+        if (!(v > 0.0)) {
+          std::fprintf(stderr, "rbslam_eval: --max-dt must be > 0\n");
+          return kExitArgs;
+        }
+        a->options.max_dt_s = v;
+      } else if (s == "--offset") {
+        a->options.offset_s = v;
+      } else {
+        if (!(v > 0.0)) {
+          std::fprintf(stderr, "rbslam_eval: --delta must be > 0\n");
+          return kExitArgs;
+        }
+        a->options.rpe.delta = v;
+      }
+    } else if (s == "--delta-unit") {
+      if (!need_value()) return kExitArgs;
+      const std::string u = argv[++i];
+      if (u == "frames" || u == "f") {
+        a->options.rpe.unit = DeltaUnit::kFrames;
+      } else if (u == "s" || u == "seconds") {
+        a->options.rpe.unit = DeltaUnit::kSeconds;
+      } else {
+        std::fprintf(stderr, "rbslam_eval: --delta-unit must be 'frames' or 's', got '%s'\n",
+                     u.c_str());
+        return kExitArgs;
+      }
+    } else if (s == "--plot" || s == "--landmarks") {
+      if (!need_value()) return kExitArgs;
+      (s == "--plot" ? a->plot : a->landmarks) = argv[++i];
+    } else if (s == "--top-axes" || s == "--side-axes") {
+      if (!need_value()) return kExitArgs;
+      if (!ParseAxes(argv[++i], s == "--top-axes" ? a->top_axes : a->side_axes)) {
+        std::fprintf(stderr, "rbslam_eval: %s needs two different letters of x, y, z\n",
+                     s.c_str());
+        return kExitArgs;
+      }
+    } else if (s.size() > 1 && s[0] == '-') {
+      std::fprintf(stderr, "rbslam_eval: unknown option '%s'\n", s.c_str());
+      Usage(stderr);
+      return kExitArgs;
+    } else {
+      positional.push_back(argv[i]);
+    }
+  }
+  if (positional.size() != 2) {
+    std::fprintf(stderr, "rbslam_eval: need exactly two files, GT and EST (got %zu)\n",
+                 positional.size());
+    Usage(stderr);
+    return kExitArgs;
+  }
+  if (a->options.rpe.unit == DeltaUnit::kFrames &&
+      a->options.rpe.delta != std::floor(a->options.rpe.delta)) {
+    std::fprintf(stderr, "rbslam_eval: --delta in frames must be an integer\n");
+    return kExitArgs;
+  }
+  a->gt = positional[0];
+  a->est = positional[1];
+  return -1;
+}
+
+void Print(const Args& a, const EvalResult& r) {
+  const Sim3& S = r.alignment.gt_S_est;
+  const Vec3d rpy = So3<double>::FromMatrix(S.rotation).ToRollPitchYaw() * kRadToDeg;
+  std::printf("ground truth %s: %zu poses; estimate %s: %zu poses; associated %zu (max dt %g s)\n",
+              a.gt, r.gt_count, a.est, r.est_count, r.matches.size(), a.options.max_dt_s);
+  std::printf("alignment: %s, rotation from %s (position spread ratio %.3g)\n",
+              a.options.align.kind == AlignmentKind::kSim3 ? "Sim(3)" : "SE(3)",
+              r.alignment.rotation_source == RotationSource::kPositions
+                  ? "the positions (Umeyama)"
+                  : "the orientations (positions nearly collinear)",
+              r.alignment.spread_ratio);
+  std::printf("  scale %.6f  rotation rpy [deg] %.4f %.4f %.4f  translation [m] %.4f %.4f %.4f\n",
+              S.scale, rpy.x(), rpy.y(), rpy.z(), S.translation.x(), S.translation.y(),
+              S.translation.z());
+  const AteStats& e = r.ate;
+  std::printf("ATE [m]: rmse %.6f  mean %.6f  median %.6f  max %.6f  (%.3f %% of the %.3f m path)\n",
+              e.rmse_m, e.mean_m, e.median_m, e.max_m, e.rmse_percent, e.path_length_m);
+  std::printf("position error [cm]: sigma x %.3f  y %.3f  z %.3f   (mean %.3f %.3f %.3f, "
+              "rms %.3f %.3f %.3f)\n",
+              100 * e.position_sigma_m.x(), 100 * e.position_sigma_m.y(),
+              100 * e.position_sigma_m.z(), 100 * e.position_mean_m.x(),
+              100 * e.position_mean_m.y(), 100 * e.position_mean_m.z(),
+              100 * e.position_rms_m.x(), 100 * e.position_rms_m.y(), 100 * e.position_rms_m.z());
+  std::printf("orientation error [deg]: sigma roll %.4f  pitch %.4f  yaw %.4f   (mean %.4f %.4f "
+              "%.4f, rotation rmse %.4f)\n",
+              kRadToDeg * e.rpy_sigma_rad.x(), kRadToDeg * e.rpy_sigma_rad.y(),
+              kRadToDeg * e.rpy_sigma_rad.z(), kRadToDeg * e.rpy_mean_rad.x(),
+              kRadToDeg * e.rpy_mean_rad.y(), kRadToDeg * e.rpy_mean_rad.z(),
+              kRadToDeg * e.rotation_rmse_rad);
+  const RpeStats& p = r.rpe;
+  const char* unit = a.options.rpe.unit == DeltaUnit::kFrames ? "frames" : "s";
+  if (p.count == 0) {
+    std::printf("RPE (delta %g %s): no pairs (trajectory shorter than delta)\n",
+                a.options.rpe.delta, unit);
+  } else {
+    std::printf("RPE (delta %g %s, %zu pairs%s): trans [m] rmse %.6f  mean %.6f  median %.6f  "
+                "max %.6f; rot [deg] rmse %.4f  mean %.4f  max %.4f\n",
+                a.options.rpe.delta, unit, p.count,
+                a.options.align.kind == AlignmentKind::kSim3 ? ", estimate scaled by s" : "",
+                p.trans_rmse_m, p.trans_mean_m, p.trans_median_m, p.trans_max_m,
+                kRadToDeg * p.rot_rmse_rad, kRadToDeg * p.rot_mean_rad, kRadToDeg * p.rot_max_rad);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  const int parsed = ParseArgs(argc, argv, &a);
+  if (parsed >= 0) return parsed;
+  std::vector<StampedPose> gt, est;
+  std::string error;
+  if (!ReadTumTrajectory(a.gt, &gt, &error).ok() || !ReadTumTrajectory(a.est, &est, &error).ok()) {
+    std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
+    return kExitFile;
+  }
+  std::vector<Landmark> landmarks;
+  if (a.landmarks != nullptr && !ReadLandmarks(a.landmarks, &landmarks, &error).ok()) {
+    std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
+    return kExitFile;
+  }
+  EvalResult r;
+  const Status s = Evaluate(gt, est, a.options, &r, &error);
+  if (!s.ok()) {
+    std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
+    return s == Status::InvalidArgument() ? kExitArgs : kExitTooFew;
+  }
+  Print(a, r);
+  if (a.plot != nullptr) {
+    Plot plot;
+    PlotPath g;
+    for (const StampedPose& p : gt) g.positions.push_back(p.world_T_body.translation());
+    g.label = std::string("ground truth (") + a.gt + ")";
+    g.color = "#222222";
+    g.width_px = 1.5;
+    PlotPath e;
+    for (const StampedPose& p : est) e.positions.push_back(r.alignment.gt_S_est * p.world_T_body.translation());
+    e.label = std::string("estimate, aligned (") + a.est + ")";
+    e.color = "#d62728";
+    e.dashed = true;
+    plot.paths.push_back(g);
+    plot.paths.push_back(e);
+    if (!landmarks.empty()) {
+      PlotPoints lm;
+      lm.label = "landmarks (estimate, aligned)";
+      lm.color = "#1f77b4";
+      const Sim3& S = r.alignment.gt_S_est;
+      bool any_covariance = false;
+      for (const Landmark& l : landmarks) any_covariance = any_covariance || l.has_covariance;
+      for (const Landmark& l : landmarks) {
+        lm.positions.push_back(S * l.position);
+        if (any_covariance) {
+          lm.covariances.push_back(l.has_covariance ? Mat3d(S.scale * S.scale * S.rotation *
+                                                            l.covariance * S.rotation.transpose())
+                                                    : Mat3d::Constant(NAN));
+        }
+      }
+      plot.points.push_back(lm);
+    }
+    char line[200];
+    std::snprintf(line, sizeof(line), "ATE rmse %.4f m (%.2f %% of %.2f m), %zu poses, %s, scale %.4f",
+                  r.ate.rmse_m, r.ate.rmse_percent, r.ate.path_length_m, r.ate.count,
+                  a.options.align.kind == AlignmentKind::kSim3 ? "Sim(3)" : "SE(3)",
+                  r.alignment.gt_S_est.scale);
+    plot.captions.push_back(line);
+    std::snprintf(line, sizeof(line), "sigma x y z %.2f %.2f %.2f cm; roll pitch yaw %.3f %.3f %.3f deg",
+                  100 * r.ate.position_sigma_m.x(), 100 * r.ate.position_sigma_m.y(),
+                  100 * r.ate.position_sigma_m.z(), kRadToDeg * r.ate.rpy_sigma_rad.x(),
+                  kRadToDeg * r.ate.rpy_sigma_rad.y(), kRadToDeg * r.ate.rpy_sigma_rad.z());
+    plot.captions.push_back(line);
+    PlotOptions o;
+    o.title = "rbslam_eval";
+    o.top_axes[0] = a.top_axes[0];
+    o.top_axes[1] = a.top_axes[1];
+    o.side_axes[0] = a.side_axes[0];
+    o.side_axes[1] = a.side_axes[1];
+    if (!WriteSvgPlot(a.plot, plot, o, &error).ok()) {
+      std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
+      return kExitFile;
+    }
+    std::printf("plot: %s\n", a.plot);
+  }
+  return kExitOk;
+}
