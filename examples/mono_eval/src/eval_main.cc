@@ -4,7 +4,8 @@
 //
 // Usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S] [--delta N]
 //                    [--delta-unit frames|s] [--no-fallback] [--plot OUT.svg]
-//                    [--landmarks FILE] [--top-axes xy] [--side-axes xz]
+//                    [--landmarks FILE] [--gt-landmarks FILE] [--top-axes xy]
+//                    [--side-axes xz]
 // Exit codes: 0 ok, 2 bad arguments, 3 unreadable file / bad row (file:line) / plot not
 // written, 4 too few associated poses or a degenerate alignment.
 #include <cmath>
@@ -33,7 +34,8 @@ void Usage(std::FILE* f) {
   std::fprintf(f,
                "usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S]\n"
                "                   [--delta N] [--delta-unit frames|s] [--no-fallback]\n"
-               "                   [--plot OUT.svg] [--landmarks FILE] [--top-axes xy]\n"
+               "                   [--plot OUT.svg] [--landmarks FILE] [--gt-landmarks FILE]\n"
+               "                   [--top-axes xy]\n"
                "                   [--side-axes xz]\n"
                "  GT, EST       TUM trajectories: 'timestamp tx ty tz qx qy qz qw' per line\n"
                "  --sim3        align with scale (default; monocular runs)\n"
@@ -46,6 +48,7 @@ void Usage(std::FILE* f) {
                "  --plot F      SVG: top and side views of both trajectories (+ landmarks)\n"
                "  --landmarks F 'x y z [c11 c12 c13 c21 .. c33]' per line, in the estimate's\n"
                "                frame (aligned like the trajectory), for the plot\n"
+               "  --gt-landmarks F  the same format, in the ground-truth frame (not aligned)\n"
                "  --top-axes, --side-axes  two of x, y, z for the views (default xy, xz)\n"
                "exit: 0 ok, 2 bad arguments, 3 unreadable/bad file, 4 too few associated poses\n");
 }
@@ -72,6 +75,7 @@ struct Args {
   const char* est = nullptr;
   const char* plot = nullptr;
   const char* landmarks = nullptr;
+  const char* gt_landmarks = nullptr;
   EvalOptions options;
   int top_axes[2] = {0, 1};
   int side_axes[2] = {0, 2};
@@ -131,9 +135,9 @@ int ParseArgs(int argc, char** argv, Args* a) {
                      u.c_str());
         return kExitArgs;
       }
-    } else if (s == "--plot" || s == "--landmarks") {
+    } else if (s == "--plot" || s == "--landmarks" || s == "--gt-landmarks") {
       if (!need_value()) return kExitArgs;
-      (s == "--plot" ? a->plot : a->landmarks) = argv[++i];
+      (s == "--plot" ? a->plot : s == "--landmarks" ? a->landmarks : a->gt_landmarks) = argv[++i];
     } else if (s == "--top-axes" || s == "--side-axes") {
       if (!need_value()) return kExitArgs;
       if (!ParseAxes(argv[++i], s == "--top-axes" ? a->top_axes : a->side_axes)) {
@@ -221,8 +225,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
     return kExitFile;
   }
-  std::vector<Landmark> landmarks;
-  if (a.landmarks != nullptr && !ReadLandmarks(a.landmarks, &landmarks, &error).ok()) {
+  std::vector<Landmark> landmarks, gt_landmarks;
+  if ((a.landmarks != nullptr && !ReadLandmarks(a.landmarks, &landmarks, &error).ok()) ||
+      (a.gt_landmarks != nullptr && !ReadLandmarks(a.gt_landmarks, &gt_landmarks, &error).ok())) {
     std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
     return kExitFile;
   }
@@ -247,6 +252,14 @@ int main(int argc, char** argv) {
     e.dashed = true;
     plot.paths.push_back(g);
     plot.paths.push_back(e);
+    if (!gt_landmarks.empty()) {
+      PlotPoints lm;
+      lm.label = "landmarks (ground truth)";
+      lm.color = "#9a9a9a";
+      lm.radius_px = 2.5;
+      for (const Landmark& l : gt_landmarks) lm.positions.push_back(l.position);
+      plot.points.push_back(lm);
+    }
     if (!landmarks.empty()) {
       PlotPoints lm;
       lm.label = "landmarks (estimate, aligned)";

@@ -15,6 +15,7 @@ constexpr double kPanelTop = 44.0;      // title + panel name
 constexpr double kMarginBottom = 44.0;  // tick labels + axis name
 constexpr double kLegendRow = 18.0;
 constexpr int kEllipseSegments = 48;
+constexpr double kMinPanelPx = 100.0;  // smallest panel width or height
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
 
@@ -210,6 +211,18 @@ Status WriteSvgPlot(const char* path, const Plot& plot, const PlotOptions& o, st
   double x = kMarginLeft;
   double panels_h = 0.0;
   for (Panel& p : panels) {
+    // A flat view (e.g. the side view of a planar path) gets at least kMinPanelPx, centred.
+    const double min_m = kMinPanelPx / scale;
+    if (p.u1 - p.u0 < min_m) {
+      const double c = 0.5 * (p.u0 + p.u1);
+      p.u0 = c - 0.5 * min_m;
+      p.u1 = c + 0.5 * min_m;
+    }
+    if (p.v1 - p.v0 < min_m) {
+      const double c = 0.5 * (p.v0 + p.v1);
+      p.v0 = c - 0.5 * min_m;
+      p.v1 = c + 0.5 * min_m;
+    }
     p.scale = scale;
     p.width = (p.u1 - p.u0) * scale;
     p.height = (p.v1 - p.v0) * scale;
