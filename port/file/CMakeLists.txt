@@ -30,6 +30,12 @@ add_library(rbslam_port_file STATIC
   src/pnm_decoder.cc
   src/png_decoder.cc
   src/jpeg_decoder.cc
+  src/trajectory_reader.cc
+  src/image_sequence.cc
+  src/folder_source.cc
+  src/tum_source.cc
+  src/euroc_source.cc
+  src/tsukuba_source.cc
 )
 add_library(rbslam::port_file ALIAS rbslam_port_file)
 target_include_directories(rbslam_port_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

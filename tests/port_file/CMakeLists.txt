@@ -12,5 +12,6 @@ rbslam_add_test_suite(port_file SOURCES
   grid_export_test.cc
   jpeg_decoder_test.cc
   image_reader_test.cc
+  sources_test.cc
   DEPS rbslam::port_file PNG::PNG JPEG::JPEG
 )
