@@ -40,11 +40,10 @@ double BruteForceMinEig(ConstGreyView im, int x, int y, int block) {
 
 TEST_CASE("ShiTomasi: response equals a brute-force eigenvalue computation (blocks 3, 5, 7)") {
   test::RenderNoise(g_img.view(), 11);
-  ImageView<float> resp(g_response, kW, kH);
   for (int block = 3; block <= 7; block += 2) {
     {
       rbslam::test::NoHeapScope guard;
-      REQUIRE(g_det.ComputeResponse(g_img.view(), block, 0, resp).ok());
+      REQUIRE(g_det.ComputeResponse(g_img.view(), block, 0, Span<float>(g_response, kW * kH)).ok());
     }
     const int margin = block / 2 + 1;
     double worst = 0;
@@ -53,11 +52,11 @@ TEST_CASE("ShiTomasi: response equals a brute-force eigenvalue computation (bloc
       for (int x = 0; x < kW; ++x) {
         const bool inside = x >= margin && y >= margin && x < kW - margin && y < kH - margin;
         if (!inside) {
-          nonzero_outside += resp.at(x, y) != 0.0f;
+          nonzero_outside += g_response[y * kW + x] != 0.0f;
           continue;
         }
         const double ref = BruteForceMinEig(g_img.view(), x, y, block);
-        const double err = std::fabs(static_cast<double>(resp.at(x, y)) - ref) / (1.0 + std::fabs(ref));
+        const double err = std::fabs(static_cast<double>(g_response[y * kW + x]) - ref) / (1.0 + std::fabs(ref));
         if (err > worst) worst = err;
       }
     }
@@ -268,6 +267,10 @@ TEST_CASE("ShiTomasi: bad input gives a Status and leaves the output unchanged")
         Status::InvalidArgument());
   CHECK(g_corners.size() == n);
   CHECK(g_corners[0].x == x0);
+  static float resp[160 * 120];
+  CHECK(g_det.ComputeResponse(g_tex.view(), 3, 0, Span<float>(resp, 160 * 119)) == Status::InvalidArgument());
+  CHECK(g_det.ComputeResponse(g_tex.view(), 4, 0, Span<float>(resp, 160 * 120)) == Status::InvalidArgument());
+  CHECK(g_det.ComputeResponse(wide.view(), 3, 0, Span<float>(resp, 200 * 20)) == Status::OutOfRange());
   // Too small for the block: Ok, no corners. NaN excluded points are ignored.
   static std::uint8_t tiny[5 * 5] = {};
   REQUIRE(g_det.Detect(ConstGreyView(tiny, 5, 5), p, g_corners).ok());

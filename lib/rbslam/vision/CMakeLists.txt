@@ -12,3 +12,6 @@ rbslam_add_module(vision SOURCES
   shi_tomasi.h
   DEPS rbslam_base rbslam_geometry
 )
+# sqrt never sees a negative argument here; without errno handling the compiler may vectorise
+# it (results unchanged: -fno-math-errno only drops the errno write).
+target_compile_options(rbslam_vision PRIVATE -fno-math-errno)

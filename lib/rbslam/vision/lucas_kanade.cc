@@ -137,19 +137,31 @@ void LucasKanade::Mismatch(ConstGreyView image, float fx, float fy, std::int32_t
   float acc1[kLanes] = {};
   float acc2[kLanes] = {};
   if (inside) {
-    const float w00 = b.w00, w01 = b.w01, w10 = b.w10, w11 = b.w11;
+    // Separable bilinear: each image row is interpolated horizontally once (it serves window
+    // rows y - 1 and y), then rows are blended vertically.
+    const float ax = b.w01 + b.w11;  // horizontal fraction
+    const float ay = b.w10 + b.w11;  // vertical fraction
+    const float bx = 1.0f - ax;
+    const float by = 1.0f - ay;
+    float rows[2][kStride];
+    auto horizontal = [&](std::int32_t image_row, float* out) {
+      const std::uint8_t* r = image.row(image_row) + b.ix;
+      for (std::int32_t x = 0; x < padded; ++x) {
+        out[x] = bx * static_cast<float>(r[x]) + ax * static_cast<float>(r[x + 1]);
+      }
+    };
+    horizontal(b.iy, rows[0]);
     for (std::int32_t y = 0; y < win; ++y) {
-      const std::uint8_t* r0 = image.row(b.iy + y) + b.ix;
-      const std::uint8_t* r1 = image.row(b.iy + y + 1) + b.ix;
+      const float* h0 = rows[y & 1];
+      float* h1 = rows[(y + 1) & 1];
+      horizontal(b.iy + y + 1, h1);
       const float* t = tmpl_ + y * kStride;
       const float* dx = gx_ + y * kStride;
       const float* dy = gy_ + y * kStride;
       for (std::int32_t x0 = 0; x0 < padded; x0 += kLanes) {
         for (std::int32_t k = 0; k < kLanes; ++k) {
           const std::int32_t x = x0 + k;
-          const float j = w00 * static_cast<float>(r0[x]) + w01 * static_cast<float>(r0[x + 1]) +
-                          w10 * static_cast<float>(r1[x]) + w11 * static_cast<float>(r1[x + 1]);
-          const float d = j - t[x];
+          const float d = by * h0[x] + ay * h1[x] - t[x];
           acc1[k] += d * dx[x];
           acc2[k] += d * dy[x];
         }

@@ -84,41 +84,50 @@ void IShiTomasiDetector::ForEachResponseRow(ConstGreyView image, std::int32_t bl
       pyy[x] = gyv * gyv;
     }
     // Horizontal box sums centred on x in [r, w - r), stored in ring slot (gy - 1) % block.
+    // (Plain passes over the row, no running sum: they vectorise.)
     const std::size_t slot = static_cast<std::size_t>((gy - 1) % block_size);
-    std::int32_t* hs = hsum_ring_ + slot * 3 * stride;
-    std::int32_t sxx = 0, sxy = 0, syy = 0;
-    for (std::int32_t x = r - hb; x < r + hb; ++x) {
-      sxx += pxx[x];
-      sxy += pxy[x];
-      syy += pyy[x];
-    }
+    std::int32_t* hxx = hsum_ring_ + slot * 3 * stride;
+    std::int32_t* hxy = hxx + stride;
+    std::int32_t* hyy = hxy + stride;
     for (std::int32_t x = r; x < w - r; ++x) {
-      sxx += pxx[x + hb];
-      sxy += pxy[x + hb];
-      syy += pyy[x + hb];
-      hs[x] = sxx;
-      hs[stride + static_cast<std::size_t>(x)] = sxy;
-      hs[2 * stride + static_cast<std::size_t>(x)] = syy;
-      sxx -= pxx[x - hb];
-      sxy -= pxy[x - hb];
-      syy -= pyy[x - hb];
+      hxx[x] = pxx[x - hb];
+      hxy[x] = pxy[x - hb];
+      hyy[x] = pyy[x - hb];
+    }
+    for (std::int32_t k = 1 - hb; k <= hb; ++k) {
+      for (std::int32_t x = r; x < w - r; ++x) {
+        hxx[x] += pxx[x + k];
+        hxy[x] += pxy[x + k];
+        hyy[x] += pyy[x + k];
+      }
     }
     if (gy - 1 < block_size - 1) continue;  // fewer than block_size rows so far
     const std::int32_t yc = gy - hb;
     if (yc < margin || yc >= h - margin) continue;
-    // Vertical sum of the block_size ring rows, then lambda_min.
-    for (std::int32_t x = 0; x < w; ++x) row_out[x] = 0.0f;
-    for (std::int32_t x = margin; x < w - margin; ++x) {
-      std::int32_t a2 = 0, b2 = 0, c2 = 0;
-      for (std::int32_t k = 0; k < block_size; ++k) {
-        const std::int32_t* rk = hsum_ring_ + static_cast<std::size_t>(k) * 3 * stride;
-        a2 += rk[x];
-        b2 += rk[stride + static_cast<std::size_t>(x)];
-        c2 += rk[2 * stride + static_cast<std::size_t>(x)];
+    // Vertical sum of the block_size ring rows (into the products rows, free now), then
+    // lambda_min.
+    const std::int32_t x0 = margin;
+    const std::int32_t x1 = w - margin;
+    for (std::int32_t x = x0; x < x1; ++x) {
+      pxx[x] = hsum_ring_[x];
+      pxy[x] = hsum_ring_[stride + static_cast<std::size_t>(x)];
+      pyy[x] = hsum_ring_[2 * stride + static_cast<std::size_t>(x)];
+    }
+    for (std::int32_t k = 1; k < block_size; ++k) {
+      const std::int32_t* rxx = hsum_ring_ + static_cast<std::size_t>(k) * 3 * stride;
+      const std::int32_t* rxy = rxx + stride;
+      const std::int32_t* ryy = rxy + stride;
+      for (std::int32_t x = x0; x < x1; ++x) {
+        pxx[x] += rxx[x];
+        pxy[x] += rxy[x];
+        pyy[x] += ryy[x];
       }
-      const float fa = static_cast<float>(a2);
-      const float fb = static_cast<float>(b2);
-      const float fc = static_cast<float>(c2);
+    }
+    for (std::int32_t x = 0; x < w; ++x) row_out[x] = 0.0f;
+    for (std::int32_t x = x0; x < x1; ++x) {
+      const float fa = static_cast<float>(pxx[x]);
+      const float fb = static_cast<float>(pxy[x]);
+      const float fc = static_cast<float>(pyy[x]);
       const float half_diff = 0.5f * (fa - fc);
       row_out[x] = 0.5f * (fa + fc) - std::sqrt(half_diff * half_diff + fb * fb);
     }
@@ -145,23 +154,21 @@ void IShiTomasiDetector::PushCandidate(const Candidate& c) {
 }
 
 Status IShiTomasiDetector::ComputeResponse(ConstGreyView image, std::int32_t block_size,
-                                           std::int32_t border, ImageView<float> response) {
+                                           std::int32_t border, Span<float> response) {
   ShiTomasiParams p;
   p.block_size = block_size;
   p.border = border;
   RBSLAM_TRY(p.Validate());
   if (image.empty() || image.data() == nullptr) return Status::InvalidArgument();
   if (image.width() > max_width_) return Status::OutOfRange();
-  if (response.width() != image.width() || response.height() != image.height()) {
+  const std::size_t w = static_cast<std::size_t>(image.width());
+  if (response.size() != w * static_cast<std::size_t>(image.height())) {
     return Status::InvalidArgument();
   }
-  for (std::int32_t y = 0; y < response.height(); ++y) {
-    float* row = response.row(y);
-    for (std::int32_t x = 0; x < response.width(); ++x) row[x] = 0.0f;
-  }
+  for (float& v : response) v = 0.0f;
   const std::int32_t margin = block_size / 2 + 1 + border;
   ForEachResponseRow(image, block_size, margin, [&](std::int32_t y, const float* row) {
-    std::memcpy(response.row(y), row, static_cast<std::size_t>(image.width()) * sizeof(float));
+    std::memcpy(response.data() + static_cast<std::size_t>(y) * w, row, w * sizeof(float));
   });
   return Status::Ok();
 }
@@ -193,13 +200,17 @@ Status IShiTomasiDetector::Detect(ConstGreyView image, const ShiTomasiParams& pa
   float* mid = ring[1];
   float* below = ring[2];
   std::int32_t mid_y = -1;
+  // The final threshold is quality x the best maximum, and the best so far is a lower bound of
+  // it: maxima below quality x best-so-far can never pass and are not stored.
+  float best_so_far = 0.0f;
   auto nms_row = [&](const float* up, const float* row, const float* down, std::int32_t y) {
     for (std::int32_t x = margin; x < w - margin; ++x) {
       const float v = row[x];
-      if (!(v > 0.0f)) continue;
+      if (!(v > 0.0f) || v < params.quality_level * best_so_far) continue;
       // Earlier in raster order: strictly greater; later: greater or equal.
       if (!(v > up[x - 1] && v > up[x] && v > up[x + 1] && v > row[x - 1])) continue;
       if (!(v >= row[x + 1] && v >= down[x - 1] && v >= down[x] && v >= down[x + 1])) continue;
+      if (v > best_so_far) best_so_far = v;
       PushCandidate(Candidate{v, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)});
     }
   };

@@ -75,10 +75,11 @@ class IShiTomasiDetector {
                 Span<const Vec2f> exclude = Span<const Vec2f>(),
                 ConstGreyView mask = ConstGreyView());
 
-  /// The response map (step 1) into `response` (the size of `image`; 0 outside the valid
-  /// area). For tests and visualisation. Same errors as Detect.
+  /// The response map (step 1) into `response`: width x height floats, row-major, tight
+  /// (0 outside the valid area). For tests and visualisation. Same errors as Detect, and
+  /// InvalidArgument when response.size() != width x height.
   Status ComputeResponse(ConstGreyView image, std::int32_t block_size, std::int32_t border,
-                         ImageView<float> response);
+                         Span<float> response);
 
   /// Candidates dropped at step 3 by the last Detect because kMaxCandidates was full [-].
   [[nodiscard]] std::size_t dropped_candidates() const { return dropped_; }

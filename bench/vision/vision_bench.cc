@@ -1,0 +1,375 @@
+// rbslam_vision_bench: detection and tracking time per frame on the Tsukuba sequence at
+// 320x240 (2x2 box-averaged) and 640x480, 50 and 150 corners; with OpenCV (when built with it)
+// goodFeaturesToTrack + buildOpticalFlowPyramid + calcOpticalFlowPyrLK on the same frames,
+// window, levels and criteria, one thread; agreement of the two trackers on the same seeds.
+//
+//   rbslam_vision_bench [--data DIR] [--frames N] [--reps R]
+//
+// Protocol (per size and corner count):
+//   detect  : Shi-Tomasi on every frame (block 3, quality 0.01, min distance 10 px).
+//   track   : for every pair (k, k+1): seeds = rbslam's corners of frame k (the same for both),
+//             time = pyramid of frame k+1 + tracking (frame k's pyramid is reused, as in a
+//             tracker); window 21, 3 levels (OpenCV maxLevel 2), 30 iterations, eps 0.01 px,
+//             min eigenvalue 1e-4. Distance between the two trackers' results where both track.
+//   survive : corners of frame 0 tracked through the whole sequence, no replenishment.
+//   tracker : rbslam FeatureTracker (track + replenish to the target) per frame.
+// Times: the best of R repetitions of the whole sequence, per frame.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <jpeglib.h>  // after <cstdio>: it needs FILE and size_t
+
+#include "rbslam/vision/feature_tracker.h"
+#include "rbslam/vision/lucas_kanade.h"
+#include "rbslam/vision/pyramid.h"
+#include "rbslam/vision/shi_tomasi.h"
+
+#ifdef RBSLAM_BENCH_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#endif
+
+namespace {
+
+using namespace rbslam;
+using namespace rbslam::vision;
+using Clock = std::chrono::steady_clock;
+
+struct Frame {
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> px;
+  ConstGreyView view() const { return ConstGreyView(px.data(), w, h); }
+};
+
+bool DecodeGrey(const std::string& path, Frame* out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  jpeg_decompress_struct cinfo;
+  jpeg_error_mgr jerr;
+  cinfo.err = jpeg_std_error(&jerr);
+  jpeg_create_decompress(&cinfo);
+  jpeg_stdio_src(&cinfo, f);
+  jpeg_read_header(&cinfo, TRUE);
+  cinfo.out_color_space = JCS_GRAYSCALE;
+  jpeg_start_decompress(&cinfo);
+  out->w = static_cast<int>(cinfo.output_width);
+  out->h = static_cast<int>(cinfo.output_height);
+  out->px.resize(static_cast<size_t>(out->w) * static_cast<size_t>(out->h));
+  while (cinfo.output_scanline < cinfo.output_height) {
+    JSAMPROW row = out->px.data() + static_cast<size_t>(cinfo.output_scanline) * static_cast<size_t>(out->w);
+    jpeg_read_scanlines(&cinfo, &row, 1);
+  }
+  jpeg_finish_decompress(&cinfo);
+  jpeg_destroy_decompress(&cinfo);
+  std::fclose(f);
+  return true;
+}
+
+Frame Half(const Frame& in) {
+  Frame o;
+  o.w = in.w / 2;
+  o.h = in.h / 2;
+  o.px.resize(static_cast<size_t>(o.w) * static_cast<size_t>(o.h));
+  for (int y = 0; y < o.h; ++y) {
+    for (int x = 0; x < o.w; ++x) {
+      const std::uint8_t* a = &in.px[static_cast<size_t>(2 * y) * static_cast<size_t>(in.w) + static_cast<size_t>(2 * x)];
+      const std::uint8_t* b = a + in.w;
+      o.px[static_cast<size_t>(y) * static_cast<size_t>(o.w) + static_cast<size_t>(x)] =
+          static_cast<std::uint8_t>((a[0] + a[1] + b[0] + b[1] + 2) / 4);
+    }
+  }
+  return o;
+}
+
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+constexpr int kLevels = 3;
+constexpr int kWindow = 21;
+
+// Big objects in static storage, sized for 640x480.
+Pyramid<640, 480, kLevels> g_pyr[2];
+LucasKanade g_klt;
+ShiTomasiDetector<640, 8192> g_det;
+StaticVector<Corner, 150> g_corners;
+FeatureTracker<150, 640, 480, kLevels, 8192> g_tracker;
+
+ShiTomasiParams DetectorParams(int count) {
+  ShiTomasiParams p;
+  p.block_size = 3;
+  p.quality_level = 0.01f;
+  p.min_distance = 10.0f;
+  p.max_corners = count;
+  return p;
+}
+
+LucasKanadeParams KltParams() {
+  LucasKanadeParams p;
+  p.window = kWindow;
+  p.max_level = kLevels - 1;
+  p.max_iterations = 30;
+  p.epsilon = 0.01f;
+  p.min_eigen_threshold = 1e-4f;
+  return p;
+}
+
+struct Row {
+  double det_ms = 0, track_ms = 0, tracker_ms = 0;
+  double cv_det_ms = 0, cv_track_ms = 0;
+  double tracked_frac = 0, cv_tracked_frac = 0;
+  double med = 0, p95 = 0;
+  size_t agree_n = 0;
+  size_t survive = 0, cv_survive = 0, seeds = 0;
+  size_t mean_corners = 0, cv_mean_corners = 0;
+};
+
+Row Run(const std::vector<Frame>& frames, int count, int reps) {
+  Row r;
+  const int n = static_cast<int>(frames.size());
+  const ShiTomasiParams dp = DetectorParams(count);
+  const LucasKanadeParams kp = KltParams();
+  // Detection.
+  double best = 1e30;
+  size_t corners_total = 0;
+  for (int rep = 0; rep < reps; ++rep) {
+    corners_total = 0;
+    const auto t0 = Clock::now();
+    for (int k = 0; k < n; ++k) {
+      if (!g_det.Detect(frames[k].view(), dp, g_corners).ok()) std::abort();
+      corners_total += g_corners.size();
+    }
+    best = std::min(best, Ms(Clock::now() - t0));
+  }
+  r.det_ms = best / n;
+  r.mean_corners = corners_total / static_cast<size_t>(n);
+  // Seeds per frame (rbslam's corners), shared by both trackers.
+  std::vector<std::vector<Vec2f>> seeds(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    if (!g_det.Detect(frames[k].view(), dp, g_corners).ok()) std::abort();
+    for (const Corner& c : g_corners) seeds[static_cast<size_t>(k)].emplace_back(c.x, c.y);
+  }
+  // Tracking k -> k+1.
+  std::vector<std::vector<Vec2f>> out(static_cast<size_t>(n));
+  std::vector<std::vector<TrackStatus>> st(static_cast<size_t>(n));
+  for (int k = 0; k + 1 < n; ++k) {
+    out[static_cast<size_t>(k)].resize(seeds[static_cast<size_t>(k)].size());
+    st[static_cast<size_t>(k)].resize(seeds[static_cast<size_t>(k)].size());
+  }
+  best = 1e30;
+  for (int rep = 0; rep < reps; ++rep) {
+    if (!g_pyr[0].Build(frames[0].view(), kLevels).ok()) std::abort();
+    const auto t0 = Clock::now();
+    for (int k = 0; k + 1 < n; ++k) {
+      IPyramid& prev = g_pyr[k % 2];
+      IPyramid& next = g_pyr[(k + 1) % 2];
+      if (!next.Build(frames[static_cast<size_t>(k + 1)].view(), kLevels).ok()) std::abort();
+      auto& s = seeds[static_cast<size_t>(k)];
+      if (!g_klt.Track(prev, next, Span<const Vec2f>(s.data(), s.size()),
+                       Span<Vec2f>(out[static_cast<size_t>(k)].data(), s.size()),
+                       Span<TrackStatus>(st[static_cast<size_t>(k)].data(), s.size()), Span<float>(), kp).ok()) {
+        std::abort();
+      }
+    }
+    best = std::min(best, Ms(Clock::now() - t0));
+  }
+  r.track_ms = best / (n - 1);
+  size_t tracked = 0, total = 0;
+  for (int k = 0; k + 1 < n; ++k) {
+    for (TrackStatus s : st[static_cast<size_t>(k)]) tracked += s == TrackStatus::kTracked;
+    total += st[static_cast<size_t>(k)].size();
+  }
+  r.tracked_frac = total ? static_cast<double>(tracked) / static_cast<double>(total) : 0;
+  // Survival: frame-0 corners through the sequence.
+  {
+    std::vector<Vec2f> pts = seeds[0], nxt(pts.size());
+    std::vector<TrackStatus> s(pts.size());
+    r.seeds = pts.size();
+    if (!g_pyr[0].Build(frames[0].view(), kLevels).ok()) std::abort();
+    for (int k = 0; k + 1 < n && !pts.empty(); ++k) {
+      if (!g_pyr[(k + 1) % 2].Build(frames[static_cast<size_t>(k + 1)].view(), kLevels).ok()) std::abort();
+      nxt.resize(pts.size());
+      s.resize(pts.size());
+      if (!g_klt.Track(g_pyr[k % 2], g_pyr[(k + 1) % 2], Span<const Vec2f>(pts.data(), pts.size()),
+                       Span<Vec2f>(nxt.data(), pts.size()), Span<TrackStatus>(s.data(), pts.size()),
+                       Span<float>(), kp).ok()) {
+        std::abort();
+      }
+      std::vector<Vec2f> keep;
+      for (size_t i = 0; i < pts.size(); ++i) {
+        if (s[i] == TrackStatus::kTracked) keep.push_back(nxt[i]);
+      }
+      pts.swap(keep);
+    }
+    r.survive = pts.size();
+  }
+  // The whole front end (FeatureTracker: track + replenish).
+  {
+    auto cam = PinholeCamera<float>::Create(615.0f * static_cast<float>(frames[0].w) / 640.0f,
+                                            615.0f * static_cast<float>(frames[0].w) / 640.0f,
+                                            static_cast<float>(frames[0].w) / 2.0f,
+                                            static_cast<float>(frames[0].h) / 2.0f, frames[0].w,
+                                            frames[0].h);
+    FeatureTrackerParams fp;
+    fp.klt = kp;
+    fp.detector = dp;
+    fp.target_features = count;
+    fp.replenish_radius = 10.0f;
+    if (!g_tracker.Configure(*cam, fp).ok()) std::abort();
+    best = 1e30;
+    for (int rep = 0; rep < reps; ++rep) {
+      g_tracker.Reset();
+      const auto t0 = Clock::now();
+      for (int k = 0; k < n; ++k) {
+        if (!g_tracker.Process(frames[static_cast<size_t>(k)].view()).ok()) std::abort();
+      }
+      best = std::min(best, Ms(Clock::now() - t0));
+    }
+    r.tracker_ms = best / n;
+  }
+#ifdef RBSLAM_BENCH_OPENCV
+  cv::setNumThreads(1);
+  std::vector<cv::Mat> mats;
+  for (const Frame& f : frames) mats.emplace_back(f.h, f.w, CV_8UC1, const_cast<std::uint8_t*>(f.px.data()));
+  best = 1e30;
+  for (int rep = 0; rep < reps; ++rep) {
+    corners_total = 0;
+    std::vector<cv::Point2f> c;
+    const auto t0 = Clock::now();
+    for (int k = 0; k < n; ++k) {
+      cv::goodFeaturesToTrack(mats[static_cast<size_t>(k)], c, count, 0.01, 10.0, cv::noArray(), 3, false);
+      corners_total += c.size();
+    }
+    best = std::min(best, Ms(Clock::now() - t0));
+  }
+  r.cv_det_ms = best / n;
+  r.cv_mean_corners = corners_total / static_cast<size_t>(n);
+  const cv::Size win(kWindow, kWindow);
+  const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  std::vector<std::vector<cv::Point2f>> cv_out(static_cast<size_t>(n));
+  std::vector<std::vector<unsigned char>> cv_st(static_cast<size_t>(n));
+  best = 1e30;
+  for (int rep = 0; rep < reps; ++rep) {
+    std::vector<cv::Mat> pyr[2];
+    cv::buildOpticalFlowPyramid(mats[0], pyr[0], win, kLevels - 1, true);
+    std::vector<cv::Point2f> in;
+    std::vector<float> err;
+    const auto t0 = Clock::now();
+    for (int k = 0; k + 1 < n; ++k) {
+      cv::buildOpticalFlowPyramid(mats[static_cast<size_t>(k + 1)], pyr[(k + 1) % 2], win, kLevels - 1, true);
+      auto& s = seeds[static_cast<size_t>(k)];
+      in.resize(s.size());
+      for (size_t i = 0; i < s.size(); ++i) in[i] = cv::Point2f(s[i].x(), s[i].y());
+      cv::calcOpticalFlowPyrLK(pyr[k % 2], pyr[(k + 1) % 2], in, cv_out[static_cast<size_t>(k)],
+                               cv_st[static_cast<size_t>(k)], err, win, kLevels - 1, crit, 0, 1e-4);
+    }
+    best = std::min(best, Ms(Clock::now() - t0));
+  }
+  r.cv_track_ms = best / (n - 1);
+  tracked = 0;
+  std::vector<double> dist;
+  for (int k = 0; k + 1 < n; ++k) {
+    for (size_t i = 0; i < cv_st[static_cast<size_t>(k)].size(); ++i) {
+      tracked += cv_st[static_cast<size_t>(k)][i] != 0;
+      if (cv_st[static_cast<size_t>(k)][i] && st[static_cast<size_t>(k)][i] == TrackStatus::kTracked) {
+        const cv::Point2f& a = cv_out[static_cast<size_t>(k)][i];
+        const Vec2f& b = out[static_cast<size_t>(k)][i];
+        dist.push_back(std::hypot(static_cast<double>(a.x - b.x()), static_cast<double>(a.y - b.y())));
+      }
+    }
+  }
+  r.cv_tracked_frac = total ? static_cast<double>(tracked) / static_cast<double>(total) : 0;
+  r.med = Percentile(dist, 0.5);
+  r.p95 = Percentile(dist, 0.95);
+  r.agree_n = dist.size();
+  {
+    std::vector<cv::Point2f> pts, nxt;
+    for (const Vec2f& p : seeds[0]) pts.emplace_back(p.x(), p.y());
+    std::vector<cv::Mat> pyr[2];
+    std::vector<unsigned char> s;
+    std::vector<float> err;
+    cv::buildOpticalFlowPyramid(mats[0], pyr[0], win, kLevels - 1, true);
+    for (int k = 0; k + 1 < n && !pts.empty(); ++k) {
+      cv::buildOpticalFlowPyramid(mats[static_cast<size_t>(k + 1)], pyr[(k + 1) % 2], win, kLevels - 1, true);
+      cv::calcOpticalFlowPyrLK(pyr[k % 2], pyr[(k + 1) % 2], pts, nxt, s, err, win, kLevels - 1, crit, 0, 1e-4);
+      std::vector<cv::Point2f> keep;
+      for (size_t i = 0; i < pts.size(); ++i) {
+        // OpenCV keeps points that drift out of the image; count them lost as rbslam does.
+        if (s[i] && nxt[i].x >= 0 && nxt[i].y >= 0 && nxt[i].x <= static_cast<float>(frames[0].w - 1) &&
+            nxt[i].y <= static_cast<float>(frames[0].h - 1)) {
+          keep.push_back(nxt[i]);
+        }
+      }
+      pts.swap(keep);
+    }
+    r.cv_survive = pts.size();
+  }
+#endif
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = RBSLAM_DEFAULT_DATA_DIR;
+  if (const char* env = std::getenv("RBSLAM_DATA_DIR")) data = env;
+  int max_frames = 150, reps = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--data")) data = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frames")) max_frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--reps")) reps = std::atoi(argv[i + 1]);
+  }
+  std::vector<Frame> full;
+  for (int k = 0; k < max_frames; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "/tsukuba/frame_%05d.jpg", k);
+    Frame f;
+    if (!DecodeGrey(data + name, &f)) break;
+    full.push_back(std::move(f));
+  }
+  if (full.size() < 2) {
+    std::printf("rbslam_vision_bench: no Tsukuba frames under %s/tsukuba (set --data or RBSLAM_DATA_DIR)\n", data.c_str());
+    return 0;
+  }
+  std::vector<Frame> half;
+  for (const Frame& f : full) half.push_back(Half(f));
+  std::printf("Tsukuba, %zu frames; window %d, %d levels, 30 it / 0.01 px, min eig 1e-4; best of %d; one thread\n",
+              full.size(), kWindow, kLevels, reps);
+#ifdef RBSLAM_BENCH_OPENCV
+  std::printf("OpenCV %s\n", CV_VERSION);
+#else
+  std::printf("OpenCV: not built in\n");
+#endif
+  std::printf("%-8s %5s | %9s %9s %6s | %9s %9s %6s | %8s | %7s %7s | %7s %7s | %8s %8s\n", "size", "corn",
+              "det ms", "cv det", "ratio", "track ms", "cv track", "ratio", "FT ms", "trk %", "cv %",
+              "med px", "p95 px", "survive", "cv surv");
+  for (const std::vector<Frame>* frames : {&half, &full}) {
+    for (int count : {50, 150}) {
+      const Row r = Run(*frames, count, reps);
+      char size[32];
+      std::snprintf(size, sizeof(size), "%dx%d", (*frames)[0].w, (*frames)[0].h);
+      std::printf("%-8s %5d | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %8.3f | %7.1f %7.1f | %7.4f %7.4f | %4zu/%-3zu %4zu/%-3zu\n",
+                  size, count, r.det_ms, r.cv_det_ms, r.cv_det_ms > 0 ? r.det_ms / r.cv_det_ms : 0.0,
+                  r.track_ms, r.cv_track_ms, r.cv_track_ms > 0 ? r.track_ms / r.cv_track_ms : 0.0,
+                  r.tracker_ms, 100.0 * r.tracked_frac, 100.0 * r.cv_tracked_frac, r.med, r.p95,
+                  r.survive, r.seeds, r.cv_survive, r.seeds);
+    }
+  }
+  std::printf("det/track ms: per frame; ratio = rbslam / OpenCV; FT = rbslam FeatureTracker (track + replenish);\n"
+              "trk %%: seeds tracked k -> k+1; med/p95: distance between the two trackers' points (both tracked);\n"
+              "survive: frame-0 corners still tracked at the last frame.\n");
+  return 0;
+}
