@@ -13,5 +13,6 @@ rbslam_add_test_suite(port_file SOURCES
   jpeg_decoder_test.cc
   image_reader_test.cc
   sources_test.cc
+  tsukuba_test.cc
   DEPS rbslam::port_file PNG::PNG JPEG::JPEG
 )
