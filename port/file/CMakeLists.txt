@@ -30,6 +30,7 @@ add_library(rbslam_port_file STATIC
   src/pnm_decoder.cc
   src/png_decoder.cc
   src/jpeg_decoder.cc
+  src/image_resize.cc
   src/trajectory_reader.cc
   src/image_sequence.cc
   src/folder_source.cc

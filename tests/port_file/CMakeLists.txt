@@ -14,5 +14,6 @@ rbslam_add_test_suite(port_file SOURCES
   image_reader_test.cc
   sources_test.cc
   tsukuba_test.cc
+  image_resize_test.cc
   DEPS rbslam::port_file PNG::PNG JPEG::JPEG
 )
