@@ -148,18 +148,35 @@ TEST_CASE("v4l2 faults: EINTR and EAGAIN are retried transparently") {
   }
 }
 
-TEST_CASE("v4l2 faults: DQBUF EIO is DataLoss; the lost frame is counted as dropped") {
+TEST_CASE("v4l2 faults: DQBUF EIO is DataLoss; the next call restarts the stream") {
   Streaming s;
-  s.fake.faults().dqbuf_eio_at = 2;
+  s.fake.faults().dqbuf_eio_at = 2;  // the fake then says EIO until STREAMOFF, like vb2
   REQUIRE(s.Next().ok());
   REQUIRE(s.Next().ok());
   CHECK(s.Next() == Status::DataLoss());
   CHECK(std::strstr(s.camera.error().reason, "EIO") != nullptr);
-  REQUIRE(s.Next().ok());
-  CHECK(s.frame.index == 2);
-  CHECK(FakeFrameOf(s.fake, s.frame.timestamp_s) == 3);
-  CHECK(CountWrongPixels(s.fake, s.frame, 3) == 0);
+  CHECK(s.camera.stream_restarts() == 0);
+  for (int i = 0; i < 6; ++i) {  // all 4 buffers are back in circulation after the restart
+    REQUIRE_MESSAGE(s.Next().ok(), s.camera.error().reason);
+    CHECK(s.frame.index == 2 + i);
+    CHECK(FakeFrameOf(s.fake, s.frame.timestamp_s) == 3 + i);
+    CHECK(CountWrongPixels(s.fake, s.frame, 3 + i) == 0);
+  }
+  CHECK(s.camera.stream_restarts() == 1);
   CHECK(s.camera.dropped_frames() == 1);
+  CHECK(s.fake.live_mmaps() == 4);
+  s.camera.Close();
+  CheckNoLeaks(s.fake);
+}
+
+TEST_CASE("v4l2 faults: an unplug right after the restart that follows EIO is Unavailable") {
+  Streaming s;
+  s.fake.faults().dqbuf_eio_at = 1;
+  REQUIRE(s.Next().ok());
+  CHECK(s.Next() == Status::DataLoss());
+  s.fake.faults().unplug_at = 2;  // fires on the next DQBUF, after the restart
+  CHECK(s.Next() == Status::Unavailable());
+  CHECK(s.Next() == Status::Unavailable());
   s.camera.Close();
   CheckNoLeaks(s.fake);
 }

@@ -140,7 +140,8 @@ TEST_CASE("v4l2 camera: a camera object can be reopened after Close") {
     Frame frame;
     REQUIRE(camera.Next(Span<std::uint8_t>(storage.data(), storage.size()), &frame).ok());
     CHECK(frame.index == 0);  // counts restart at each Open
-    CHECK(CountWrongPixels(fake, frame, 0) == 0);
+    CHECK(FakeFrameOf(fake, frame.timestamp_s) == round);  // the fake's clock goes on
+    CHECK(CountWrongPixels(fake, frame, round) == 0);
     camera.Close();
     CheckNoLeaks(fake);
   }

@@ -100,6 +100,8 @@ Status V4l2Camera::Open(const char* device_path, const V4l2Options& options) {
 
   // Reset the per-stream state (a camera object may be reopened).
   lost_ = false;
+  restart_ = false;
+  restarts_ = 0;
   delivered_ = 0;
   error_frames_ = 0;
   dropped_frames_ = 0;
@@ -284,6 +286,26 @@ Status V4l2Camera::Requeue(std::uint32_t index) {
   return Status::Ok();
 }
 
+Status V4l2Camera::RestartStream() {
+  int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  int r = internal::XIoctl(*sys_, fd_, VIDIOC_STREAMOFF, &type);  // all buffers dequeued
+  if (r == 0) {
+    streaming_ = false;
+    for (std::uint32_t i = 0; i < buffer_count_; ++i) RBSLAM_TRY(Requeue(i));
+    r = internal::XIoctl(*sys_, fd_, VIDIOC_STREAMON, &type);
+    if (r == 0) streaming_ = true;
+  }
+  if (r == -ENODEV) {
+    lost_ = true;
+    return Fail(Status::Unavailable(), "stream restart: device disconnected (ENODEV)");
+  }
+  if (r < 0) return FailErrno(-r, "stream restart after EIO (STREAMOFF/STREAMON)");
+  restart_ = false;
+  last_sequence_ = -1;  // drivers restart the sequence at STREAMON
+  ++restarts_;
+  return Status::Ok();
+}
+
 void V4l2Camera::ReleaseAll() {
   if (fd_ < 0) return;
   if (streaming_) {
@@ -364,6 +386,7 @@ Status V4l2Camera::Next(Span<std::uint8_t> storage, port_file::Frame* out) {
     return Fail(Status::OutOfRange(), "storage of %zu bytes < %dx%d frame", storage.size(),
                 width_, height_);
   }
+  if (restart_) RBSLAM_TRY(RestartStream());
   std::uint32_t skipped = 0;
   for (int round = 0; round < kMaxWaitRounds; ++round) {
     struct pollfd pfd {};
@@ -391,7 +414,10 @@ Status V4l2Camera::Next(Span<std::uint8_t> storage, port_file::Frame* out) {
       return Fail(Status::Unavailable(), "VIDIOC_DQBUF: device disconnected (ENODEV)");
     }
     if (r == -EIO) {
-      return Fail(Status::DataLoss(), "VIDIOC_DQBUF: I/O error (EIO), frame lost");
+      // vb2 reports a queue error as EIO on every DQBUF until STREAMOFF: restart next time.
+      restart_ = true;
+      ++dropped_frames_;
+      return Fail(Status::DataLoss(), "VIDIOC_DQBUF: I/O error (EIO), frame lost; stream restarts");
     }
     if (r < 0) return FailErrno(-r, "VIDIOC_DQBUF");
     if (buf.index >= buffer_count_) {

@@ -296,8 +296,9 @@ int FakeV4l2Device::Dequeue(const FdState& fd, void* arg) {
   if (queue_.empty()) return fd.nonblocking ? -EAGAIN : -EINVAL;
   if (Fire(&faults_.dqbuf_eio_at, next_frame_)) {
     ++next_frame_;  // this frame is lost
-    return -EIO;
+    queue_error_ = true;  // like vb2_queue_error(): EIO until STREAMOFF
   }
+  if (queue_error_) return -EIO;
   const std::uint32_t index = queue_.front();
   queue_.pop_front();
   Buffer& b = buffers_[index];
@@ -315,7 +316,7 @@ int FakeV4l2Device::Dequeue(const FdState& fd, void* arg) {
   buf->length = static_cast<std::uint32_t>(b.memory.size());
   buf->m.offset = static_cast<std::uint32_t>(index * kOffsetStep);
   buf->field = V4L2_FIELD_NONE;
-  buf->sequence = static_cast<std::uint32_t>(frame);
+  buf->sequence = static_cast<std::uint32_t>(frame - sequence_base_);
   buf->flags = config_.monotonic_timestamps ? V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
                                             : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN;
   if (faults_.error_frames.count(frame) != 0) buf->flags |= V4L2_BUF_FLAG_ERROR;
@@ -427,13 +428,14 @@ int FakeV4l2Device::Ioctl(int fd, unsigned long request, void* arg) {
     case VIDIOC_STREAMON: {
       if (owner_fd_ != fd || *static_cast<int*>(arg) != V4L2_BUF_TYPE_VIDEO_CAPTURE) return -EINVAL;
       if (faults_.streamon_errno != 0) return -faults_.streamon_errno;
-      if (!streaming_) next_frame_ = 0;
+      if (!streaming_) sequence_base_ = next_frame_;  // sequence restarts, time goes on
       streaming_ = true;
       return 0;
     }
     case VIDIOC_STREAMOFF: {
       if (owner_fd_ != fd || *static_cast<int*>(arg) != V4L2_BUF_TYPE_VIDEO_CAPTURE) return -EINVAL;
       streaming_ = false;
+      queue_error_ = false;
       queue_.clear();  // all buffers return to the dequeued state
       for (Buffer& b : buffers_) b.queued = false;
       return 0;
@@ -485,7 +487,7 @@ int FakeV4l2Device::Poll(struct pollfd* fds, nfds_t count, int timeout_ms) {
     fds[0].revents = POLLERR | POLLHUP;
     return 1;
   }
-  if (!streaming_) {
+  if (!streaming_ || queue_error_) {
     fds[0].revents = POLLERR;
     return 1;
   }

@@ -1,17 +1,20 @@
 // FakeV4l2Device: an in-memory V4L2 capture node behind the V4l2Syscalls seam, for the tests
 // and the probe's hidden --fake mode. It implements what V4l2Camera and the probe use:
 // open/close, QUERYCAP, ENUM_FMT, ENUM_FRAMESIZES, S_FMT/G_FMT, REQBUFS, QUERYBUF, QBUF,
-// DQBUF, STREAMON/STREAMOFF, mmap/munmap and poll, with the kernel's (videobuf2's) rules that
-// catch misuse: REQBUFS while streaming or while buffers are mapped is EBUSY, QBUF of a queued
-// buffer is EINVAL, munmap must match an mmap exactly, a closed fd is EBADF.
+// DQBUF, STREAMON/STREAMOFF, mmap/munmap and poll, with videobuf2's rules that catch misuse:
+// REQBUFS while streaming is EBUSY, QBUF of a queued buffer is EINVAL, munmap must match an
+// mmap exactly, a closed fd is EBADF, buffers live until their last unmap. REQBUFS 0 while
+// buffers are mapped is EBUSY too (older kernels; current ones orphan the buffers): the fake
+// insists on the order that works on every kernel.
 //
-// Frames: frame k (k = 0, 1, ... since STREAMON) is the pattern (or image k mod n of a list,
-// sampled nearest-neighbour to the negotiated size) written at DQBUF time in the negotiated
-// format: GREY (rows of bytesperline = width + stride_padding, padding bytes 0xEE), YUYV (Y
-// from the image, U = 0x5A, V = 0xC8, same padding) or MJPEG (libjpeg, YCbCr 4:2:2 like UVC
-// cameras, quality Config::jpeg_quality). Timestamps first_timestamp_s + k * frame_period_s,
-// flagged V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC (or _UNKNOWN, Config::monotonic_timestamps), and
-// sequence = k.
+// Frames: frame k (k = 0, 1, ... over the device's life, so time never goes back across
+// STREAMOFF/STREAMON) is the pattern (or image k mod n of a list, sampled nearest-neighbour to
+// the negotiated size) written at DQBUF time in the negotiated format: GREY (rows of
+// bytesperline = width + stride_padding, padding bytes 0xEE), YUYV (Y from the image,
+// U = 0x5A, V = 0xC8, same padding) or MJPEG (libjpeg, YCbCr 4:2:2 like UVC cameras, quality
+// Config::jpeg_quality). Timestamps first_timestamp_s + k * frame_period_s, flagged
+// V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC (or _UNKNOWN, Config::monotonic_timestamps); the buffer's
+// sequence counts from 0 at each STREAMON.
 //
 // Faults (Faults, all off by default) are injected on demand; "at frame k" ones fire once,
 // when frame k is next. open_fds() and live_mmaps() let tests assert nothing leaked.
@@ -67,7 +70,7 @@ struct FakeFaults {
   std::int64_t poll_eintr_at = -1;    ///< poll returns EINTR once when frame k is next
   std::int64_t dqbuf_eintr_at = -1;   ///< DQBUF returns EINTR once when frame k is next
   std::int64_t dqbuf_eagain_at = -1;  ///< DQBUF returns EAGAIN once (spurious wake-up)
-  std::int64_t dqbuf_eio_at = -1;     ///< DQBUF returns EIO and frame k is lost
+  std::int64_t dqbuf_eio_at = -1;     ///< frame k is lost and DQBUF says EIO until STREAMOFF
   std::int64_t unplug_at = -1;        ///< device gone (ENODEV) when frame k is next
   std::set<std::int64_t> error_frames;  ///< frames delivered with V4L2_BUF_FLAG_ERROR
   std::int64_t short_frame_at = -1;   ///< frame k has bytesused = half of it
@@ -99,7 +102,7 @@ class FakeV4l2Device final : public V4l2Syscalls {
   int live_mmaps() const { return static_cast<int>(mappings_.size()); }
   bool streaming() const { return streaming_; }
   std::uint32_t allocated_buffers() const { return static_cast<std::uint32_t>(buffers_.size()); }
-  std::int64_t next_frame() const { return next_frame_; }
+  std::int64_t next_frame() const { return next_frame_; }  ///< over the device's life
   std::uint32_t width() const { return width_; }
   std::uint32_t height() const { return height_; }
   std::uint32_t bytes_per_line() const { return bytes_per_line_; }
@@ -163,7 +166,9 @@ class FakeV4l2Device final : public V4l2Syscalls {
   std::uint32_t bytes_per_line_ = 0;
   std::uint32_t size_image_ = 0;
   std::uint32_t pixel_format_ = 0;
-  std::int64_t next_frame_ = 0;
+  std::int64_t next_frame_ = 0;     ///< frames captured since the device was created
+  std::int64_t sequence_base_ = 0;  ///< next_frame_ at the last STREAMON
+  bool queue_error_ = false;        ///< after an EIO fault: DQBUF says EIO until STREAMOFF
   double now_s_ = 0.0;
   std::vector<std::uint32_t> s_fmt_requests_;
   int ioctl_calls_ = 0;

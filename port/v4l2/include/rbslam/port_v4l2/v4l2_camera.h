@@ -15,14 +15,16 @@
 // VIDIOC_REQBUFS (V4L2_MEMORY_MMAP, options.buffer_count, at least 2 granted), QUERYBUF + mmap
 // per buffer, QBUF all, STREAMON.
 // Next: poll (options.timeout_ms), DQBUF, convert (GREY copy, YUYV's Y bytes, MJPEG decoded),
-// re-QBUF. Frames flagged V4L2_BUF_FLAG_ERROR are skipped and counted (error_frames()); EINTR
+// re-QBUF; after a DQBUF EIO (videobuf2's queue error) the next call restarts the stream.
+// Frames flagged V4L2_BUF_FLAG_ERROR are skipped and counted (error_frames()); EINTR
 // is retried, EAGAIN polls again. Timestamp: the buffer's timeval when the driver flags it
 // V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC (CLOCK_MONOTONIC), else MonotonicNow() at dequeue.
 // Close: STREAMOFF, munmap all, REQBUFS 0, close; idempotent; the destructor calls it. Every
 // failing Open undoes what it did before returning (no fd or mapping survives an error).
 // Errors: see v4l2_status.h and port/v4l2/README.md; error() has the reason.
-// Not thread-safe. Size: ~6.4 KB (V4l2DeviceInfo of the enumerated formats, 16 buffer slots,
-// the device path).
+// Not thread-safe. Size: 7464 B on x86-64 (V4l2DeviceInfo 6760 B, 16 buffer slots, the
+// 128-byte device path, ReadError, intrinsics, port_file::ImageDecoder whose row buffer for
+// MJPEG lives on the heap, allocated at the first MJPEG frame and reused).
 #pragma once
 
 #include <cstddef>
@@ -78,7 +80,8 @@ class V4l2Camera final : public port_file::FrameSource {
   // FrameSource.
   /// OutOfRange when storage < frame_bytes() (nothing dequeued); FailedPrecondition when not
   /// open; Unavailable on timeout or a lost device (ENODEV: every later call fails too);
-  /// DataLoss on EIO, a short or undecodable frame (the stream stays usable).
+  /// DataLoss on EIO (the next call restarts the stream: STREAMOFF, requeue, STREAMON), a
+  /// short or undecodable frame (the stream stays usable).
   [[nodiscard]] Status Next(Span<std::uint8_t> storage, port_file::Frame* out) override;
   /// The intrinsics given to SetCamera; NotFound before.
   [[nodiscard]] Result<PinholeCamera<float>> Camera() const override;
@@ -103,8 +106,10 @@ class V4l2Camera final : public port_file::FrameSource {
 
   // Counters since Open.
   [[nodiscard]] std::uint64_t error_frames() const { return error_frames_; }   ///< skipped [-]
-  /// Frames the driver's sequence numbers say were never delivered [-].
+  /// Frames lost: gaps in the driver's sequence numbers, plus one per DQBUF EIO [-].
   [[nodiscard]] std::uint64_t dropped_frames() const { return dropped_frames_; }
+  /// Stream restarts after a DQBUF EIO [-].
+  [[nodiscard]] std::uint64_t stream_restarts() const { return restarts_; }
   /// True when the last delivered frame had a driver CLOCK_MONOTONIC timestamp.
   [[nodiscard]] bool driver_timestamps() const { return driver_timestamps_; }
 
@@ -121,6 +126,7 @@ class V4l2Camera final : public port_file::FrameSource {
   Status SetUpBuffers(std::uint32_t requested);
   Status Convert(const Buffer& buffer, std::uint32_t bytes_used, Span<std::uint8_t> storage);
   Status Requeue(std::uint32_t index);
+  Status RestartStream();
   void ReleaseAll();
 
   V4l2Syscalls* sys_;
@@ -130,6 +136,7 @@ class V4l2Camera final : public port_file::FrameSource {
   bool streaming_ = false;
   bool buffers_requested_ = false;
   bool lost_ = false;
+  bool restart_ = false;  ///< DQBUF said EIO: STREAMOFF, requeue, STREAMON before the next wait
   std::int32_t width_ = 0;
   std::int32_t height_ = 0;
   std::int32_t stride_ = 0;
@@ -141,6 +148,7 @@ class V4l2Camera final : public port_file::FrameSource {
   std::int64_t delivered_ = 0;
   std::uint64_t error_frames_ = 0;
   std::uint64_t dropped_frames_ = 0;
+  std::uint64_t restarts_ = 0;
   std::int64_t last_sequence_ = -1;
   bool driver_timestamps_ = false;
   bool has_camera_ = false;
@@ -148,5 +156,6 @@ class V4l2Camera final : public port_file::FrameSource {
   V4l2DeviceInfo info_;
   port_file::ImageDecoder decoder_;  ///< MJPEG: row buffers reused from frame to frame
 };
+static_assert(sizeof(V4l2Camera) <= 7464, "V4l2Camera budget");
 
 }  // namespace rbslam::port_v4l2

@@ -4,7 +4,8 @@
 // building blocks take an open fd (V4l2Camera::Open uses them).
 // Capabilities: when the driver sets V4L2_CAP_DEVICE_CAPS, `effective_caps` is device_caps
 // (this node), else capabilities (the whole device), as the V4L2 spec asks.
-// Sizes: V4l2Capabilities 104 B, V4l2FormatInfo 176 B, V4l2DeviceInfo 104 + 32 * 176 + 4 B.
+// Sizes: V4l2Capabilities 100 B, V4l2FrameSizes 164 B, V4l2FormatInfo 208 B, V4l2DeviceInfo
+// 6760 B (32 formats; keep it out of small stacks).
 #pragma once
 
 #include <cstdint>
@@ -59,6 +60,8 @@ struct V4l2DeviceInfo {
   std::uint32_t format_count = 0;       ///< formats stored [-]
   V4l2FormatInfo formats[kMaxFormats];  ///< VIDIOC_ENUM_FMT, in the driver's order
 };
+static_assert(sizeof(V4l2FormatInfo) <= 208, "V4l2FormatInfo budget");
+static_assert(sizeof(V4l2DeviceInfo) <= 6760, "V4l2DeviceInfo budget");
 
 /// VIDIOC_QUERYCAP on `fd`. A failing ioctl (ENOTTY, EINVAL: not a V4L2 node) is
 /// FailedPrecondition; the capture/streaming checks are left to the caller.
