@@ -13,7 +13,8 @@
 //             min eigenvalue 1e-4. Distance between the two trackers' results where both track.
 //   survive : corners of frame 0 tracked through the whole sequence, no replenishment.
 //   tracker : rbslam FeatureTracker (track + replenish to the target) per frame.
-// Times: the best of R repetitions of the whole sequence, per frame.
+// Times: thread CPU time (clock_gettime(CLOCK_THREAD_CPUTIME_ID): the machine is shared), the
+// best of R repetitions of the whole sequence, per frame.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -41,7 +43,16 @@ namespace {
 
 using namespace rbslam;
 using namespace rbslam::vision;
-using Clock = std::chrono::steady_clock;
+// Thread CPU time: the machine is shared, so wall time includes other processes' slices.
+struct Clock {
+  using duration = std::chrono::nanoseconds;
+  using time_point = std::chrono::time_point<Clock, duration>;
+  static time_point now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return time_point(duration(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec));
+  }
+};
 
 struct Frame {
   int w = 0, h = 0;
@@ -128,8 +139,8 @@ LucasKanadeParams KltParams() {
 }
 
 struct Row {
-  double det_ms = 0, track_ms = 0, tracker_ms = 0;
-  double cv_det_ms = 0, cv_track_ms = 0;
+  double det_ms = 0, track_ms = 0, tracker_ms = 0, tracker70_ms = 0;
+  double cv_det_ms = 0, cv_track_ms = 0, klt_ms = 0, cv_klt_ms = 0;
   double tracked_frac = 0, cv_tracked_frac = 0;
   double med = 0, p95 = 0;
   size_t agree_n = 0;
@@ -170,23 +181,29 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
     st[static_cast<size_t>(k)].resize(seeds[static_cast<size_t>(k)].size());
   }
   best = 1e30;
+  double best_klt = 1e30;
   for (int rep = 0; rep < reps; ++rep) {
     if (!g_pyr[0].Build(frames[0].view(), kLevels).ok()) std::abort();
+    Clock::duration klt{0};
     const auto t0 = Clock::now();
     for (int k = 0; k + 1 < n; ++k) {
       IPyramid& prev = g_pyr[k % 2];
       IPyramid& next = g_pyr[(k + 1) % 2];
       if (!next.Build(frames[static_cast<size_t>(k + 1)].view(), kLevels).ok()) std::abort();
+      const auto tk = Clock::now();
       auto& s = seeds[static_cast<size_t>(k)];
       if (!g_klt.Track(prev, next, Span<const Vec2f>(s.data(), s.size()),
                        Span<Vec2f>(out[static_cast<size_t>(k)].data(), s.size()),
                        Span<TrackStatus>(st[static_cast<size_t>(k)].data(), s.size()), Span<float>(), kp).ok()) {
         std::abort();
       }
+      klt += Clock::now() - tk;
     }
     best = std::min(best, Ms(Clock::now() - t0));
+    best_klt = std::min(best_klt, Ms(klt));
   }
   r.track_ms = best / (n - 1);
+  r.klt_ms = best_klt / (n - 1);
   size_t tracked = 0, total = 0;
   for (int k = 0; k + 1 < n; ++k) {
     for (TrackStatus s : st[static_cast<size_t>(k)]) tracked += s == TrackStatus::kTracked;
@@ -228,17 +245,20 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
     fp.detector = dp;
     fp.target_features = count;
     fp.replenish_radius = 10.0f;
-    if (!g_tracker.Configure(*cam, fp).ok()) std::abort();
-    best = 1e30;
-    for (int rep = 0; rep < reps; ++rep) {
-      g_tracker.Reset();
-      const auto t0 = Clock::now();
-      for (int k = 0; k < n; ++k) {
-        if (!g_tracker.Process(frames[static_cast<size_t>(k)].view()).ok()) std::abort();
+    for (int variant = 0; variant < 2; ++variant) {
+      fp.min_features = variant == 0 ? 0 : count * 7 / 10;
+      if (!g_tracker.Configure(*cam, fp).ok()) std::abort();
+      best = 1e30;
+      for (int rep = 0; rep < reps; ++rep) {
+        g_tracker.Reset();
+        const auto t0 = Clock::now();
+        for (int k = 0; k < n; ++k) {
+          if (!g_tracker.Process(frames[static_cast<size_t>(k)].view()).ok()) std::abort();
+        }
+        best = std::min(best, Ms(Clock::now() - t0));
       }
-      best = std::min(best, Ms(Clock::now() - t0));
+      (variant == 0 ? r.tracker_ms : r.tracker70_ms) = best / n;
     }
-    r.tracker_ms = best / n;
   }
 #ifdef RBSLAM_BENCH_OPENCV
   cv::setNumThreads(1);
@@ -262,23 +282,29 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
   std::vector<std::vector<cv::Point2f>> cv_out(static_cast<size_t>(n));
   std::vector<std::vector<unsigned char>> cv_st(static_cast<size_t>(n));
   best = 1e30;
+  best_klt = 1e30;
   for (int rep = 0; rep < reps; ++rep) {
     std::vector<cv::Mat> pyr[2];
     cv::buildOpticalFlowPyramid(mats[0], pyr[0], win, kLevels - 1, true);
     std::vector<cv::Point2f> in;
     std::vector<float> err;
+    Clock::duration klt{0};
     const auto t0 = Clock::now();
     for (int k = 0; k + 1 < n; ++k) {
       cv::buildOpticalFlowPyramid(mats[static_cast<size_t>(k + 1)], pyr[(k + 1) % 2], win, kLevels - 1, true);
+      const auto tk = Clock::now();
       auto& s = seeds[static_cast<size_t>(k)];
       in.resize(s.size());
       for (size_t i = 0; i < s.size(); ++i) in[i] = cv::Point2f(s[i].x(), s[i].y());
       cv::calcOpticalFlowPyrLK(pyr[k % 2], pyr[(k + 1) % 2], in, cv_out[static_cast<size_t>(k)],
                                cv_st[static_cast<size_t>(k)], err, win, kLevels - 1, crit, 0, 1e-4);
+      klt += Clock::now() - tk;
     }
     best = std::min(best, Ms(Clock::now() - t0));
+    best_klt = std::min(best_klt, Ms(klt));
   }
   r.cv_track_ms = best / (n - 1);
+  r.cv_klt_ms = best_klt / (n - 1);
   tracked = 0;
   std::vector<double> dist;
   for (int k = 0; k + 1 < n; ++k) {
@@ -346,29 +372,32 @@ int main(int argc, char** argv) {
   }
   std::vector<Frame> half;
   for (const Frame& f : full) half.push_back(Half(f));
-  std::printf("Tsukuba, %zu frames; window %d, %d levels, 30 it / 0.01 px, min eig 1e-4; best of %d; one thread\n",
+  std::printf("Tsukuba, %zu frames; window %d, %d levels, 30 it / 0.01 px, min eig 1e-4; best of %d; thread CPU time; one thread\n",
               full.size(), kWindow, kLevels, reps);
 #ifdef RBSLAM_BENCH_OPENCV
   std::printf("OpenCV %s\n", CV_VERSION);
 #else
   std::printf("OpenCV: not built in\n");
 #endif
-  std::printf("%-8s %5s | %9s %9s %6s | %9s %9s %6s | %8s | %7s %7s | %7s %7s | %8s %8s\n", "size", "corn",
-              "det ms", "cv det", "ratio", "track ms", "cv track", "ratio", "FT ms", "trk %", "cv %",
+  std::printf("%-8s %5s | %9s %9s %6s | %9s %9s %6s | %7s %7s %6s | %8s %8s | %7s %7s | %7s %7s | %8s %8s\n", "size", "corn",
+              "det ms", "cv det", "ratio", "track ms", "cv track", "ratio", "klt ms", "cv klt", "ratio", "FT ms", "FT70 ms", "trk %", "cv %",
               "med px", "p95 px", "survive", "cv surv");
   for (const std::vector<Frame>* frames : {&half, &full}) {
     for (int count : {50, 150}) {
       const Row r = Run(*frames, count, reps);
       char size[32];
       std::snprintf(size, sizeof(size), "%dx%d", (*frames)[0].w, (*frames)[0].h);
-      std::printf("%-8s %5d | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %8.3f | %7.1f %7.1f | %7.4f %7.4f | %4zu/%-3zu %4zu/%-3zu\n",
+      std::printf("%-8s %5d | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %7.3f %7.3f %6.2f | %8.3f %8.3f | %7.1f %7.1f | %7.4f %7.4f | %4zu/%-3zu %4zu/%-3zu\n",
                   size, count, r.det_ms, r.cv_det_ms, r.cv_det_ms > 0 ? r.det_ms / r.cv_det_ms : 0.0,
                   r.track_ms, r.cv_track_ms, r.cv_track_ms > 0 ? r.track_ms / r.cv_track_ms : 0.0,
-                  r.tracker_ms, 100.0 * r.tracked_frac, 100.0 * r.cv_tracked_frac, r.med, r.p95,
+                  r.klt_ms, r.cv_klt_ms, r.cv_klt_ms > 0 ? r.klt_ms / r.cv_klt_ms : 0.0,
+                  r.tracker_ms, r.tracker70_ms, 100.0 * r.tracked_frac, 100.0 * r.cv_tracked_frac, r.med, r.p95,
                   r.survive, r.seeds, r.cv_survive, r.seeds);
     }
   }
-  std::printf("det/track ms: per frame; ratio = rbslam / OpenCV; FT = rbslam FeatureTracker (track + replenish);\n"
+  std::printf("track = pyramid of the new frame (OpenCV: with its Scharr derivatives) + KLT; klt = the KLT call alone;\n");
+  std::printf("det/track ms: per frame; ratio = rbslam / OpenCV; FT = rbslam FeatureTracker (track + replenish\n"
+              "whenever below the target), FT70: replenish only below 70 %% of the target;\n"
               "trk %%: seeds tracked k -> k+1; med/p95: distance between the two trackers' points (both tracked);\n"
               "survive: frame-0 corners still tracked at the last frame.\n");
   return 0;

@@ -199,6 +199,36 @@ TEST_CASE("FeatureTracker: an occluded half is lost, then replenished") {
   CHECK(st.detected + 2 >= left);
 }
 
+TEST_CASE("FeatureTracker: min_features defers detection until enough tracks are lost") {
+  const test::Texture tex = test::MakeTexture(45);
+  FeatureTrackerParams p = Params();
+  p.min_features = 20;
+  REQUIRE(g_tracker.Configure(Camera(), p).ok());
+  test::RenderTexture(tex, g_frame.view());
+  REQUIRE(g_tracker.Process(g_frame.view()).ok());
+  REQUIRE(g_tracker.features().size() == 40);
+  // 9 px to the right: the features near the right edge go, nothing new is detected.
+  test::RenderWarped(tex, test::Warp::Translation(9.0, 0.0), g_frame.view());
+  {
+    rbslam::test::NoHeapScope guard;
+    REQUIRE(g_tracker.Process(g_frame.view()).ok());
+  }
+  CHECK(g_tracker.num_tracked() < 40);
+  CHECK(g_tracker.num_tracked() >= 20);
+  CHECK(g_tracker.stats().detected == 0);
+  CHECK(g_tracker.features().size() == g_tracker.num_tracked());
+  // Most of the frame covered: fewer than 20 survive, so it tops up to 40 again.
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < 120; ++x) g_frame.view().at(x, y) = 90;
+  }
+  REQUIRE(g_tracker.Process(g_frame.view()).ok());
+  CHECK(g_tracker.num_tracked() < 20);
+  CHECK(g_tracker.stats().detected > 0);
+  // Validation: min_features above the target is rejected.
+  p.min_features = 41;
+  CHECK(g_tracker.Configure(Camera(), p) == Status::InvalidArgument());
+}
+
 TEST_CASE("FeatureTracker: bad input gives a Status and leaves the state unchanged") {
   static Tracker fresh;
   static std::uint8_t big[200 * 130] = {};

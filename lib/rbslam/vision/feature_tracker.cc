@@ -11,6 +11,7 @@ Status FeatureTrackerParams::Validate() const {
   d.exclusion_radius = 0.0f;
   RBSLAM_TRY(d.Validate());
   if (target_features < 1) return Status::InvalidArgument();
+  if (min_features < 0 || min_features > target_features) return Status::InvalidArgument();
   if (!(replenish_radius >= 0.0f && replenish_radius <= static_cast<float>(kMaxImageSide))) {
     return Status::InvalidArgument();
   }
@@ -102,7 +103,9 @@ Status IFeatureTracker::Process(ConstGreyView frame) {
   stats.tracked = static_cast<std::uint32_t>(k);
 
   const std::size_t target = static_cast<std::size_t>(params_.target_features);
-  if (k < target) {
+  const std::size_t trigger =
+      params_.min_features == 0 ? target : static_cast<std::size_t>(params_.min_features);
+  if (k < trigger) {
     for (std::size_t i = 0; i < k; ++i) points_a_[i] = features_[i].pixel;
     ShiTomasiParams det = params_.detector;
     det.max_corners = static_cast<std::int32_t>(target - k);

@@ -42,6 +42,9 @@ struct FeatureTrackerParams {
   LucasKanadeParams klt;              ///< max_level is capped at kLevels - 1
   ShiTomasiParams detector;           ///< max_corners and exclusion_radius are set per frame
   std::int32_t target_features = 100;  ///< top up to this many, [1, kMaxFeatures] [-]
+  /// Detect (and top up to target_features) only when fewer than this many features survive
+  /// tracking; 0 = target_features (detect whenever below the target). [0, target] [-]
+  std::int32_t min_features = 0;
   float replenish_radius = 10.0f;      ///< new corners this far from live tracks, >= 0 [px]
   /// Tracks closer than this to the image edge are dropped (lost_out_of_image) and new
   /// corners are at least this far inside, [0, 1000] [px]. A window reaching out of the image

@@ -2,48 +2,57 @@
 
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 
 namespace rbslam::vision {
 namespace {
 
 constexpr std::int32_t kLanes = 8;
 
-/// Integer top-left pixel and bilinear weights of a sub-pixel position (range-checked by the
-/// caller: |fx|, |fy| well inside int32).
-struct Bilinear {
-  std::int32_t ix;
-  std::int32_t iy;
-  float w00, w01, w10, w11;  ///< (ix, iy), (ix + 1, iy), (ix, iy + 1), (ix + 1, iy + 1)
-};
-
-inline Bilinear MakeBilinear(float fx, float fy) {
-  const float flx = std::floor(fx);
-  const float fly = std::floor(fy);
-  Bilinear b;
-  b.ix = static_cast<std::int32_t>(flx);
-  b.iy = static_cast<std::int32_t>(fly);
-  const float ax = fx - flx;
-  const float ay = fy - fly;
-  b.w00 = (1.0f - ax) * (1.0f - ay);
-  b.w01 = ax * (1.0f - ay);
-  b.w10 = (1.0f - ax) * ay;
-  b.w11 = ax * ay;
-  return b;
+// 4 floats as a GCC/Clang generic vector: element-wise IEEE operations (SSE on x86-64, NEON on
+// aarch64/armhf, scalar code on Cortex-M), so the sums have the same order and bits
+// everywhere (no FMA contraction: -ffp-contract=off).
+typedef float V4 __attribute__((vector_size(16)));
+inline V4 Load4(const float* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
 }
 
 inline std::int32_t Clamp(std::int32_t v, std::int32_t lo, std::int32_t hi) {
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
-/// Bilinear sample at (x + a_x, y + a_y) with the pixels clamped to the image (replicated
-/// border).
-inline float SampleClamped(ConstGreyView im, std::int32_t x, std::int32_t y, const Bilinear& b) {
-  const std::int32_t x0 = Clamp(x, 0, im.width() - 1);
-  const std::int32_t x1 = Clamp(x + 1, 0, im.width() - 1);
-  const std::uint8_t* r0 = im.row(Clamp(y, 0, im.height() - 1));
-  const std::uint8_t* r1 = im.row(Clamp(y + 1, 0, im.height() - 1));
-  return b.w00 * static_cast<float>(r0[x0]) + b.w01 * static_cast<float>(r0[x1]) +
-         b.w10 * static_cast<float>(r1[x0]) + b.w11 * static_cast<float>(r1[x1]);
+/// out[x] = (1 - ax) I(ix + x, y) + ax I(ix + x + 1, y) for x in [0, count), pixels clamped to
+/// the image (replicated border) when the run or the row lies outside.
+inline void InterpolateRow(ConstGreyView im, std::int32_t y, std::int32_t ix, float ax,
+                           std::int32_t count, float* out) {
+  const std::uint8_t* r = im.row(Clamp(y, 0, im.height() - 1));
+  const float bx = 1.0f - ax;
+  if (ix >= 0 && ix + count <= im.width() - 1) {
+    r += ix;
+    for (std::int32_t x = 0; x < count; ++x) {
+      out[x] = bx * static_cast<float>(r[x]) + ax * static_cast<float>(r[x + 1]);
+    }
+    return;
+  }
+  // Partly outside: clamped ends, the interior run as above.
+  const std::int32_t last = im.width() - 1;
+  std::int32_t x_lo = -ix;             // first x with ix + x >= 0
+  std::int32_t x_hi = last - ix;       // first x with ix + x + 1 > last
+  x_lo = x_lo < 0 ? 0 : (x_lo > count ? count : x_lo);
+  x_hi = x_hi < x_lo ? x_lo : (x_hi > count ? count : x_hi);
+  for (std::int32_t x = 0; x < x_lo; ++x) {
+    out[x] = bx * static_cast<float>(r[Clamp(ix + x, 0, last)]) +
+             ax * static_cast<float>(r[Clamp(ix + x + 1, 0, last)]);
+  }
+  for (std::int32_t x = x_lo; x < x_hi; ++x) {
+    out[x] = bx * static_cast<float>(r[ix + x]) + ax * static_cast<float>(r[ix + x + 1]);
+  }
+  for (std::int32_t x = x_hi; x < count; ++x) {
+    out[x] = bx * static_cast<float>(r[Clamp(ix + x, 0, last)]) +
+             ax * static_cast<float>(r[Clamp(ix + x + 1, 0, last)]);
+  }
 }
 
 inline std::int32_t PaddedWidth(std::int32_t win) { return (win + kLanes - 1) / kLanes * kLanes; }
@@ -89,21 +98,21 @@ Status LucasKanadeParams::Validate() const {
 
 void LucasKanade::SampleTemplate(ConstGreyView image, float fx, float fy, std::int32_t win) {
   const std::int32_t side = win + 2;
-  const Bilinear b = MakeBilinear(fx - 1.0f, fy - 1.0f);
-  const bool inside = b.ix >= 0 && b.iy >= 0 && b.ix + side <= image.width() - 1 &&
-                      b.iy + side <= image.height() - 1;
+  const float flx = std::floor(fx - 1.0f);
+  const float fly = std::floor(fy - 1.0f);
+  const std::int32_t ix = static_cast<std::int32_t>(flx);
+  const std::int32_t iy = static_cast<std::int32_t>(fly);
+  const float ax = fx - 1.0f - flx;
+  const float ay = fy - 1.0f - fly;
+  const float by = 1.0f - ay;
+  float rows[2][kExtSide];
+  InterpolateRow(image, iy, ix, ax, side, rows[0]);
   for (std::int32_t y = 0; y < side; ++y) {
+    const float* h0 = rows[y & 1];
+    float* h1 = rows[(y + 1) & 1];
+    InterpolateRow(image, iy + y + 1, ix, ax, side, h1);
     float* e = ext_ + y * kExtSide;
-    if (inside) {
-      const std::uint8_t* r0 = image.row(b.iy + y) + b.ix;
-      const std::uint8_t* r1 = image.row(b.iy + y + 1) + b.ix;
-      for (std::int32_t x = 0; x < side; ++x) {
-        e[x] = b.w00 * static_cast<float>(r0[x]) + b.w01 * static_cast<float>(r0[x + 1]) +
-               b.w10 * static_cast<float>(r1[x]) + b.w11 * static_cast<float>(r1[x + 1]);
-      }
-    } else {
-      for (std::int32_t x = 0; x < side; ++x) e[x] = SampleClamped(image, b.ix + x, b.iy + y, b);
-    }
+    for (std::int32_t x = 0; x < side; ++x) e[x] = by * h0[x] + ay * h1[x];
   }
   constexpr float kScharrScale = 1.0f / 32.0f;
   for (std::int32_t y = 0; y < win; ++y) {
@@ -130,73 +139,61 @@ void LucasKanade::SampleTemplate(ConstGreyView image, float fx, float fy, std::i
 
 void LucasKanade::Mismatch(ConstGreyView image, float fx, float fy, std::int32_t win, float* b1,
                            float* b2) const {
-  const Bilinear b = MakeBilinear(fx, fy);
+  // Separable bilinear: each image row is interpolated horizontally once (it serves window
+  // rows y - 1 and y), then rows are blended vertically. Padding columns have zero gradients.
+  const float flx = std::floor(fx);
+  const float fly = std::floor(fy);
+  const std::int32_t ix = static_cast<std::int32_t>(flx);
+  const std::int32_t iy = static_cast<std::int32_t>(fly);
+  const float ax = fx - flx;
+  const float ay = fy - fly;
+  const float by = 1.0f - ay;
   const std::int32_t padded = PaddedWidth(win);
-  const bool inside = b.ix >= 0 && b.iy >= 0 && b.ix + padded <= image.width() - 1 &&
-                      b.iy + win <= image.height() - 1;
-  float acc1[kLanes] = {};
-  float acc2[kLanes] = {};
-  if (inside) {
-    // Separable bilinear: each image row is interpolated horizontally once (it serves window
-    // rows y - 1 and y), then rows are blended vertically.
-    const float ax = b.w01 + b.w11;  // horizontal fraction
-    const float ay = b.w10 + b.w11;  // vertical fraction
-    const float bx = 1.0f - ax;
-    const float by = 1.0f - ay;
-    float rows[2][kStride];
-    auto horizontal = [&](std::int32_t image_row, float* out) {
-      const std::uint8_t* r = image.row(image_row) + b.ix;
-      for (std::int32_t x = 0; x < padded; ++x) {
-        out[x] = bx * static_cast<float>(r[x]) + ax * static_cast<float>(r[x + 1]);
-      }
-    };
-    horizontal(b.iy, rows[0]);
-    for (std::int32_t y = 0; y < win; ++y) {
-      const float* h0 = rows[y & 1];
-      float* h1 = rows[(y + 1) & 1];
-      horizontal(b.iy + y + 1, h1);
-      const float* t = tmpl_ + y * kStride;
-      const float* dx = gx_ + y * kStride;
-      const float* dy = gy_ + y * kStride;
-      for (std::int32_t x0 = 0; x0 < padded; x0 += kLanes) {
-        for (std::int32_t k = 0; k < kLanes; ++k) {
-          const std::int32_t x = x0 + k;
-          const float d = by * h0[x] + ay * h1[x] - t[x];
-          acc1[k] += d * dx[x];
-          acc2[k] += d * dy[x];
-        }
-      }
-    }
-  } else {
-    for (std::int32_t y = 0; y < win; ++y) {
-      const float* t = tmpl_ + y * kStride;
-      const float* dx = gx_ + y * kStride;
-      const float* dy = gy_ + y * kStride;
-      for (std::int32_t x = 0; x < win; ++x) {
-        const float d = SampleClamped(image, b.ix + x, b.iy + y, b) - t[x];
-        acc1[x % kLanes] += d * dx[x];
-        acc2[x % kLanes] += d * dy[x];
-      }
+  const V4 vay = {ay, ay, ay, ay};
+  const V4 vby = {by, by, by, by};
+  V4 acc1a = {0.0f, 0.0f, 0.0f, 0.0f}, acc1b = acc1a, acc2a = acc1a, acc2b = acc1a;
+  float rows[2][kStride];
+  InterpolateRow(image, iy, ix, ax, padded, rows[0]);
+  for (std::int32_t y = 0; y < win; ++y) {
+    const float* h0 = rows[y & 1];
+    float* h1 = rows[(y + 1) & 1];
+    InterpolateRow(image, iy + y + 1, ix, ax, padded, h1);
+    const float* t = tmpl_ + y * kStride;
+    const float* dx = gx_ + y * kStride;
+    const float* dy = gy_ + y * kStride;
+    for (std::int32_t x = 0; x < padded; x += kLanes) {
+      const V4 da = vby * Load4(h0 + x) + vay * Load4(h1 + x) - Load4(t + x);
+      const V4 db = vby * Load4(h0 + x + 4) + vay * Load4(h1 + x + 4) - Load4(t + x + 4);
+      acc1a += da * Load4(dx + x);
+      acc1b += db * Load4(dx + x + 4);
+      acc2a += da * Load4(dy + x);
+      acc2b += db * Load4(dy + x + 4);
     }
   }
-  float s1 = 0.0f, s2 = 0.0f;
-  for (std::int32_t k = 0; k < kLanes; ++k) {
-    s1 += acc1[k];
-    s2 += acc2[k];
-  }
-  *b1 = s1;
-  *b2 = s2;
+  const V4 s1 = acc1a + acc1b;
+  const V4 s2 = acc2a + acc2b;
+  *b1 = (s1[0] + s1[1]) + (s1[2] + s1[3]);
+  *b2 = (s2[0] + s2[1]) + (s2[2] + s2[3]);
 }
 
 float LucasKanade::MeanAbsResidual(ConstGreyView image, float fx, float fy,
                                    std::int32_t win) const {
-  const Bilinear b = MakeBilinear(fx, fy);
+  const float flx = std::floor(fx);
+  const float fly = std::floor(fy);
+  const std::int32_t ix = static_cast<std::int32_t>(flx);
+  const std::int32_t iy = static_cast<std::int32_t>(fly);
+  const float ax = fx - flx;
+  const float ay = fy - fly;
+  const float by = 1.0f - ay;
+  float rows[2][kStride];
+  InterpolateRow(image, iy, ix, ax, win, rows[0]);
   float sum = 0.0f;
   for (std::int32_t y = 0; y < win; ++y) {
+    const float* h0 = rows[y & 1];
+    float* h1 = rows[(y + 1) & 1];
+    InterpolateRow(image, iy + y + 1, ix, ax, win, h1);
     const float* t = tmpl_ + y * kStride;
-    for (std::int32_t x = 0; x < win; ++x) {
-      sum += std::fabs(SampleClamped(image, b.ix + x, b.iy + y, b) - t[x]);
-    }
+    for (std::int32_t x = 0; x < win; ++x) sum += std::fabs(by * h0[x] + ay * h1[x] - t[x]);
   }
   return sum / static_cast<float>(win * win);
 }
