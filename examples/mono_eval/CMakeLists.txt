@@ -38,6 +38,18 @@ if(RBSLAM_BUILD_TESTS)
   rbslam_eval_case(plot 0 "plot: .*eval_plot\\.svg"
     ${_data}/gt_circle.txt ${_data}/est_sim3.txt --plot ${CMAKE_CURRENT_BINARY_DIR}/eval_plot.svg
     --landmarks ${_data}/landmarks_cov.txt)
+  rbslam_eval_case(errors_csv 0 "errors: .*eval_errors\\.csv"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --errors ${CMAKE_CURRENT_BINARY_DIR}/eval_errors.csv)
+  rbslam_eval_case(errors_unwritable 3 "/nonexistent_dir/e\\.csv: cannot write"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --errors /nonexistent_dir/e.csv)
+  rbslam_eval_case(plot_unwritable 3 "/nonexistent_dir/p\\.svg: cannot write"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --plot /nonexistent_dir/p.svg)
+  rbslam_eval_case(no_fallback_line 4 "degenerate alignment"
+    ${_data}/line_gt.txt ${_data}/line_gt.txt --no-fallback)
+  rbslam_eval_case(fallback_line 0 "rotation from the orientations.*rmse 0\\.000000"
+    ${_data}/line_gt.txt ${_data}/line_gt.txt)
+  rbslam_eval_case(bad_axes 2 "--top-axes needs two different letters"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --top-axes xx)
   rbslam_eval_case(delta_seconds 0 "RPE \\(delta 0\\.5 s, "
     ${_data}/gt_circle.txt ${_data}/est_sim3.txt --delta 0.5 --delta-unit s)
   rbslam_eval_case(bad_row 3 "bad_row\\.txt:4: expected 8 numbers"

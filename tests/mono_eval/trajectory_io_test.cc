@@ -104,7 +104,7 @@ TEST_CASE("TUM reader: bad rows give file:line errors and leave the output uncha
   std::vector<StampedPose> poses;
   std::string error;
   CHECK(ReadTumTrajectory(Tmp("long.txt").c_str(), &poses, &error) == Status::DataLoss());
-  CHECK(error.find("long.txt:1: line longer") != std::string::npos);
+  CHECK(error.find("long.txt:1: line of 4095 characters or more") != std::string::npos);
   // Nine numbers.
   WriteText(Tmp("nine.txt"), "1 2 3 4 0 0 0 1 9\n");
   CHECK(ReadTumTrajectory(Tmp("nine.txt").c_str(), &poses, &error) == Status::InvalidArgument());

@@ -4,8 +4,8 @@
 //
 // Usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S] [--delta N]
 //                    [--delta-unit frames|s] [--no-fallback] [--plot OUT.svg]
-//                    [--landmarks FILE] [--gt-landmarks FILE] [--top-axes xy]
-//                    [--side-axes xz]
+//                    [--landmarks FILE] [--gt-landmarks FILE] [--errors OUT.csv]
+//                    [--top-axes xy] [--side-axes xz]
 // Exit codes: 0 ok, 2 bad arguments, 3 unreadable file / bad row (file:line) / plot not
 // written, 4 too few associated poses or a degenerate alignment.
 #include <cmath>
@@ -35,7 +35,7 @@ void Usage(std::FILE* f) {
                "usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S]\n"
                "                   [--delta N] [--delta-unit frames|s] [--no-fallback]\n"
                "                   [--plot OUT.svg] [--landmarks FILE] [--gt-landmarks FILE]\n"
-               "                   [--top-axes xy]\n"
+               "                   [--errors OUT.csv] [--top-axes xy]\n"
                "                   [--side-axes xz]\n"
                "  GT, EST       TUM trajectories: 'timestamp tx ty tz qx qy qz qw' per line\n"
                "  --sim3        align with scale (default; monocular runs)\n"
@@ -49,6 +49,7 @@ void Usage(std::FILE* f) {
                "  --landmarks F 'x y z [c11 c12 c13 c21 .. c33]' per line, in the estimate's\n"
                "                frame (aligned like the trajectory), for the plot\n"
                "  --gt-landmarks F  the same format, in the ground-truth frame (not aligned)\n"
+               "  --errors F    CSV of the per-pose errors after the alignment\n"
                "  --top-axes, --side-axes  two of x, y, z for the views (default xy, xz)\n"
                "exit: 0 ok, 2 bad arguments, 3 unreadable/bad file, 4 too few associated poses\n");
 }
@@ -76,6 +77,7 @@ struct Args {
   const char* plot = nullptr;
   const char* landmarks = nullptr;
   const char* gt_landmarks = nullptr;
+  const char* errors = nullptr;
   EvalOptions options;
   int top_axes[2] = {0, 1};
   int side_axes[2] = {0, 2};
@@ -135,9 +137,13 @@ int ParseArgs(int argc, char** argv, Args* a) {
                      u.c_str());
         return kExitArgs;
       }
-    } else if (s == "--plot" || s == "--landmarks" || s == "--gt-landmarks") {
+    } else if (s == "--plot" || s == "--landmarks" || s == "--gt-landmarks" || s == "--errors") {
       if (!need_value()) return kExitArgs;
-      (s == "--plot" ? a->plot : s == "--landmarks" ? a->landmarks : a->gt_landmarks) = argv[++i];
+      const char** dst = s == "--plot"        ? &a->plot
+                         : s == "--landmarks" ? &a->landmarks
+                         : s == "--errors"    ? &a->errors
+                                              : &a->gt_landmarks;
+      *dst = argv[++i];
     } else if (s == "--top-axes" || s == "--side-axes") {
       if (!need_value()) return kExitArgs;
       if (!ParseAxes(argv[++i], s == "--top-axes" ? a->top_axes : a->side_axes)) {
@@ -213,6 +219,23 @@ void Print(const Args& a, const EvalResult& r) {
   }
 }
 
+// One row per matched pose: time, position error e = t_est' - t_gt [m], |e|, and the roll,
+// pitch, yaw of R_gt^T R_est' [deg] (metrics.h).
+bool WriteErrors(const char* path, const EvalResult& r) {
+  std::FILE* f = std::fopen(path, "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "timestamp_s,ex_m,ey_m,ez_m,e_m,roll_deg,pitch_deg,yaw_deg\n");
+  for (std::size_t i = 0; i < r.gt.size(); ++i) {
+    const Vec3d e = r.est_aligned[i].translation() - r.gt[i].translation();
+    const Vec3d rpy =
+        (r.gt[i].rotation().Inverse() * r.est_aligned[i].rotation()).ToRollPitchYaw() * kRadToDeg;
+    std::fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f\n", r.times_s[i], e.x(), e.y(),
+                 e.z(), e.norm(), rpy.x(), rpy.y(), rpy.z());
+  }
+  const bool ok = std::ferror(f) == 0;
+  return std::fclose(f) == 0 && ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -238,6 +261,13 @@ int main(int argc, char** argv) {
     return s == Status::InvalidArgument() ? kExitArgs : kExitTooFew;
   }
   Print(a, r);
+  if (a.errors != nullptr) {
+    if (!WriteErrors(a.errors, r)) {
+      std::fprintf(stderr, "rbslam_eval: %s: cannot write\n", a.errors);
+      return kExitFile;
+    }
+    std::printf("errors: %s\n", a.errors);
+  }
   if (a.plot != nullptr) {
     Plot plot;
     PlotPath g;

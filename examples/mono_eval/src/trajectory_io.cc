@@ -35,7 +35,7 @@ Status ReadTumTrajectory(const char* path, std::vector<StampedPose>* poses, std:
     ++number;
     const std::size_t len = std::strlen(line);
     if (len + 1 == sizeof(line) && line[len - 1] != '\n' && !std::feof(f)) {
-      *error = Where(path, number) + "line longer than 4095 characters";
+      *error = Where(path, number) + "line of 4095 characters or more";
       status = Status::DataLoss();
       break;
     }

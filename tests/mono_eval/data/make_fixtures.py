@@ -58,3 +58,8 @@ with open('landmarks_cov.txt','w') as f:
         if i%4==3: f.write('%.9f %.9f %.9f\n'%tuple(x)); continue
         f.write('%.9f %.9f %.9f '%tuple(x)+' '.join('%.9g'%C[a][b] for a in range(3) for b in range(3))+'\n')
 open('bad_landmarks.txt','w').write('# bad\n1 2\n')
+line=[]
+for k in range(10):
+    zc=[0.0,1.0,0.0]; yc=[0,0,-1.0]; xc=cross(yc,zc)
+    line.append((0.5*k, [0.5*k,0.0,0.0], [[xc[i],yc[i],zc[i]] for i in range(3)]))
+write('line_gt.txt', line, 'straight line along x, camera looking at +y, 10 poses 0.5 m apart')

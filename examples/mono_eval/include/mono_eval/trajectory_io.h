@@ -25,7 +25,7 @@ struct StampedPose {
 ///  * kUnavailable: the file cannot be opened ("path: cannot open");
 ///  * kInvalidArgument: a bad row (wrong count, not a number, trailing text, NaN/inf,
 ///    not a unit quaternion, timestamp not increasing);
-///  * kDataLoss: a line longer than 4095 characters or a read error.
+///  * kDataLoss: a line of 4095 characters or more or a read error.
 /// An empty file (no data rows) is not an error: *poses is empty.
 Status ReadTumTrajectory(const char* path, std::vector<StampedPose>* poses, std::string* error);
 
