@@ -11,7 +11,8 @@
 //             time = pyramid of frame k+1 + tracking (frame k's pyramid is reused, as in a
 //             tracker); window 21, 3 levels (OpenCV maxLevel 2), 30 iterations, eps 0.01 px,
 //             min eigenvalue 1e-4. Distance between the two trackers' results where both track.
-//   survive : corners of frame 0 tracked through the whole sequence, no replenishment.
+//   survive : corners of frame 0 tracked 10 and 30 frames on, no replenishment (points that
+//             leave the image count as lost for OpenCV too, as rbslam reports them).
 //   tracker : rbslam FeatureTracker (track + replenish to the target) per frame.
 // Times: thread CPU time (clock_gettime(CLOCK_THREAD_CPUTIME_ID): the machine is shared), the
 // best of R repetitions of the whole sequence, per frame.
@@ -110,6 +111,7 @@ double Percentile(std::vector<double> v, double q) {
 }
 
 constexpr int kLevels = 3;
+constexpr int kSurviveFrames[2] = {10, 30};  // survival checkpoints [frames after frame 0]
 constexpr int kWindow = 21;
 
 // Big objects in static storage, sized for 640x480.
@@ -144,7 +146,7 @@ struct Row {
   double tracked_frac = 0, cv_tracked_frac = 0;
   double med = 0, p95 = 0;
   size_t agree_n = 0;
-  size_t survive = 0, cv_survive = 0, seeds = 0;
+  size_t survive[2] = {0, 0}, cv_survive[2] = {0, 0}, seeds = 0;
   size_t mean_corners = 0, cv_mean_corners = 0;
 };
 
@@ -216,7 +218,7 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
     std::vector<TrackStatus> s(pts.size());
     r.seeds = pts.size();
     if (!g_pyr[0].Build(frames[0].view(), kLevels).ok()) std::abort();
-    for (int k = 0; k + 1 < n && !pts.empty(); ++k) {
+    for (int k = 0; k + 1 < n && k < kSurviveFrames[1]; ++k) {
       if (!g_pyr[(k + 1) % 2].Build(frames[static_cast<size_t>(k + 1)].view(), kLevels).ok()) std::abort();
       nxt.resize(pts.size());
       s.resize(pts.size());
@@ -230,8 +232,10 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
         if (s[i] == TrackStatus::kTracked) keep.push_back(nxt[i]);
       }
       pts.swap(keep);
+      for (int c = 0; c < 2; ++c) {
+        if (k + 1 == kSurviveFrames[c]) r.survive[c] = pts.size();
+      }
     }
-    r.survive = pts.size();
   }
   // The whole front end (FeatureTracker: track + replenish).
   {
@@ -309,6 +313,11 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
   std::vector<double> dist;
   for (int k = 0; k + 1 < n; ++k) {
     for (size_t i = 0; i < cv_st[static_cast<size_t>(k)].size(); ++i) {
+      const cv::Point2f& q = cv_out[static_cast<size_t>(k)][i];
+      if (q.x < 0 || q.y < 0 || q.x > static_cast<float>(frames[0].w - 1) ||
+          q.y > static_cast<float>(frames[0].h - 1)) {
+        cv_st[static_cast<size_t>(k)][i] = 0;  // rbslam calls these lost: count alike
+      }
       tracked += cv_st[static_cast<size_t>(k)][i] != 0;
       if (cv_st[static_cast<size_t>(k)][i] && st[static_cast<size_t>(k)][i] == TrackStatus::kTracked) {
         const cv::Point2f& a = cv_out[static_cast<size_t>(k)][i];
@@ -328,7 +337,7 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
     std::vector<unsigned char> s;
     std::vector<float> err;
     cv::buildOpticalFlowPyramid(mats[0], pyr[0], win, kLevels - 1, true);
-    for (int k = 0; k + 1 < n && !pts.empty(); ++k) {
+    for (int k = 0; k + 1 < n && k < kSurviveFrames[1]; ++k) {
       cv::buildOpticalFlowPyramid(mats[static_cast<size_t>(k + 1)], pyr[(k + 1) % 2], win, kLevels - 1, true);
       cv::calcOpticalFlowPyrLK(pyr[k % 2], pyr[(k + 1) % 2], pts, nxt, s, err, win, kLevels - 1, crit, 0, 1e-4);
       std::vector<cv::Point2f> keep;
@@ -340,8 +349,10 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
         }
       }
       pts.swap(keep);
+      for (int c = 0; c < 2; ++c) {
+        if (k + 1 == kSurviveFrames[c]) r.cv_survive[c] = pts.size();
+      }
     }
-    r.cv_survive = pts.size();
   }
 #endif
   return r;
@@ -381,24 +392,24 @@ int main(int argc, char** argv) {
 #endif
   std::printf("%-8s %5s | %9s %9s %6s | %9s %9s %6s | %7s %7s %6s | %8s %8s | %7s %7s | %7s %7s | %8s %8s\n", "size", "corn",
               "det ms", "cv det", "ratio", "track ms", "cv track", "ratio", "klt ms", "cv klt", "ratio", "FT ms", "FT70 ms", "trk %", "cv %",
-              "med px", "p95 px", "survive", "cv surv");
+              "med px", "p95 px", "surv 10/30", "cv 10/30");
   for (const std::vector<Frame>* frames : {&half, &full}) {
     for (int count : {50, 150}) {
       const Row r = Run(*frames, count, reps);
       char size[32];
       std::snprintf(size, sizeof(size), "%dx%d", (*frames)[0].w, (*frames)[0].h);
-      std::printf("%-8s %5d | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %7.3f %7.3f %6.2f | %8.3f %8.3f | %7.1f %7.1f | %7.4f %7.4f | %4zu/%-3zu %4zu/%-3zu\n",
+      std::printf("%-8s %5d | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %7.3f %7.3f %6.2f | %8.3f %8.3f | %7.1f %7.1f | %7.4f %7.4f | %3zu %3zu/%-3zu %3zu %3zu/%-3zu\n",
                   size, count, r.det_ms, r.cv_det_ms, r.cv_det_ms > 0 ? r.det_ms / r.cv_det_ms : 0.0,
                   r.track_ms, r.cv_track_ms, r.cv_track_ms > 0 ? r.track_ms / r.cv_track_ms : 0.0,
                   r.klt_ms, r.cv_klt_ms, r.cv_klt_ms > 0 ? r.klt_ms / r.cv_klt_ms : 0.0,
                   r.tracker_ms, r.tracker70_ms, 100.0 * r.tracked_frac, 100.0 * r.cv_tracked_frac, r.med, r.p95,
-                  r.survive, r.seeds, r.cv_survive, r.seeds);
+                  r.survive[0], r.survive[1], r.seeds, r.cv_survive[0], r.cv_survive[1], r.seeds);
     }
   }
   std::printf("track = pyramid of the new frame (OpenCV: with its Scharr derivatives) + KLT; klt = the KLT call alone;\n");
   std::printf("det/track ms: per frame; ratio = rbslam / OpenCV; FT = rbslam FeatureTracker (track + replenish\n"
               "whenever below the target), FT70: replenish only below 70 %% of the target;\n"
               "trk %%: seeds tracked k -> k+1; med/p95: distance between the two trackers' points (both tracked);\n"
-              "survive: frame-0 corners still tracked at the last frame.\n");
+              "surv 10/30: frame-0 corners still tracked 10 and 30 frames later (no replenishment).\n");
   return 0;
 }

@@ -22,8 +22,12 @@
 // Forward-backward check (Kalal et al. 2010): track the result back from J to I (starting at
 // the forward result, no guess); lost (kLostForwardBackward) when it lands more than
 // forward_backward_threshold px from the start.
-// Arithmetic: float; the J sampling loop runs on 8-lane partial sums so it vectorises without
-// -ffast-math (the summation order is fixed: the same bits on every target).
+// Arithmetic: float. J is sampled separably (each image row interpolated horizontally once per
+// iteration, then rows blended vertically), the mismatch sums run on two 4-float generic
+// vectors (GCC/Clang vector_size: SSE, NEON, or scalar code on Cortex-M) with a fixed
+// summation order, so there is no -ffast-math and no dependence on auto-vectorisation.
+// next_points of a point lost before the end (out of image, small eigenvalue, invalid) is its
+// start; not-converged, large-error and forward-backward-rejected points get the result.
 // Size: LucasKanade = 4 (33^2 + 3 x 31 x 32) floats of workspace = 16.3 KB.
 #pragma once
 
