@@ -106,6 +106,22 @@ TEST_CASE("v4l2 faults: a corrupt or short MJPEG frame is DataLoss, the stream c
   CheckNoLeaks(fake);
 }
 
+TEST_CASE("v4l2 faults: an MJPEG frame of another size than the stream is DataLoss") {
+  FakeV4l2Device fake;
+  fake.config().formats = {V4L2_PIX_FMT_MJPEG};
+  fake.faults().small_jpeg_at = 0;
+  V4l2Camera camera(fake);
+  REQUIRE(camera.Open("/dev/video-fake").ok());
+  std::vector<std::uint8_t> storage(camera.frame_bytes());
+  Frame frame;
+  CHECK(camera.Next(Span<std::uint8_t>(storage.data(), storage.size()), &frame) ==
+        Status::DataLoss());
+  INFO(camera.error().reason);
+  CHECK(std::strstr(camera.error().reason, "624x480, stream is 640x480") != nullptr);
+  REQUIRE(camera.Next(Span<std::uint8_t>(storage.data(), storage.size()), &frame).ok());
+  CHECK(frame.index == 0);
+}
+
 TEST_CASE("v4l2 format: MJPEG only when neither GREY nor YUYV is offered") {
   FakeV4l2Device fake;
   fake.config().formats = {V4L2_PIX_FMT_MJPEG, V4L2_PIX_FMT_H264};

@@ -261,7 +261,15 @@ std::size_t FakeV4l2Device::RenderFrame(std::int64_t frame, std::vector<std::uin
             ExpectedPixel(frame, static_cast<std::int32_t>(x), static_cast<std::int32_t>(y));
       }
     }
-    std::vector<std::uint8_t> jpeg = EncodeJpeg(grey, width_, height_, config_.jpeg_quality);
+    const bool narrow = Fire(&faults_.small_jpeg_at, frame) && width_ > 16;
+    if (narrow) {  // rows of width_ - 16 px, packed
+      for (std::uint32_t y = 0; y < height_; ++y) {
+        std::memmove(grey.data() + static_cast<std::size_t>(y) * (width_ - 16),
+                     grey.data() + static_cast<std::size_t>(y) * width_, width_ - 16);
+      }
+    }
+    std::vector<std::uint8_t> jpeg =
+        EncodeJpeg(grey, narrow ? width_ - 16 : width_, height_, config_.jpeg_quality);
     if (Fire(&faults_.corrupt_jpeg_at, frame)) {
       for (std::size_t i = 2; i < jpeg.size(); i += 7) jpeg[i] = static_cast<std::uint8_t>(i * 13);
     }

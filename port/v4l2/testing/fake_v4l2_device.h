@@ -75,6 +75,7 @@ struct FakeFaults {
   std::set<std::int64_t> error_frames;  ///< frames delivered with V4L2_BUF_FLAG_ERROR
   std::int64_t short_frame_at = -1;   ///< frame k has bytesused = half of it
   std::int64_t corrupt_jpeg_at = -1;  ///< MJPEG frame k is garbage
+  std::int64_t small_jpeg_at = -1;    ///< MJPEG frame k is a valid JPEG 16 px narrower
 };
 
 class FakeV4l2Device final : public V4l2Syscalls {
