@@ -147,6 +147,32 @@ TEST_CASE("v4l2 camera: a camera object can be reopened after Close") {
   }
 }
 
+// What an example sees: any FrameSource.
+std::int64_t CountFrames(port_file::FrameSource& source, Span<std::uint8_t> storage, int n) {
+  Frame frame;
+  std::int64_t last = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!source.Next(storage, &frame).ok()) return -1;
+    last = frame.index;
+  }
+  return last + 1;
+}
+
+TEST_CASE("v4l2 camera: used through the FrameSource interface") {
+  FakeV4l2Device fake;
+  fake.config().formats = {V4L2_PIX_FMT_YUYV};
+  V4l2Camera camera(fake);
+  REQUIRE(camera.Open("/dev/video-fake").ok());
+  std::vector<std::uint8_t> storage(camera.frame_bytes());
+  port_file::FrameSource& source = camera;
+  CHECK(CountFrames(source, Span<std::uint8_t>(storage.data(), storage.size()), 12) == 12);
+  CHECK(source.frame_count() == -1);
+  CHECK(source.error().status.ok());
+  fake.faults().unplug_at = fake.next_frame();
+  CHECK(CountFrames(source, Span<std::uint8_t>(storage.data(), storage.size()), 1) == -1);
+  CHECK(source.error().status == Status::Unavailable());
+}
+
 TEST_CASE("v4l2 camera: Camera() is NotFound until intrinsics are set") {
   FakeV4l2Device fake;
   V4l2Camera camera(fake);
