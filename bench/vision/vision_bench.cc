@@ -28,6 +28,7 @@
 #include <vector>
 
 #include <jpeglib.h>  // after <cstdio>: it needs FILE and size_t
+#include <malloc.h>
 
 #include "rbslam/vision/feature_tracker.h"
 #include "rbslam/vision/lucas_kanade.h"
@@ -268,6 +269,12 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
   cv::setNumThreads(1);
   std::vector<cv::Mat> mats;
   for (const Frame& f : frames) mats.emplace_back(f.h, f.w, CV_8UC1, const_cast<std::uint8_t*>(f.px.data()));
+  {
+    std::vector<cv::Point2f> warm;  // untimed warm-up (allocator, caches)
+    for (int k = 0; k < std::min(n, 5); ++k) {
+      cv::goodFeaturesToTrack(mats[static_cast<size_t>(k)], warm, count, 0.01, 10.0, cv::noArray(), 3, false);
+    }
+  }
   best = 1e30;
   for (int rep = 0; rep < reps; ++rep) {
     corners_total = 0;
@@ -361,6 +368,10 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenCV allocates its work images on every call: keep them on the heap (no mmap/munmap and
+  // page faults per call), as a long-running application's warmed-up allocator would.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::string data = RBSLAM_DEFAULT_DATA_DIR;
   if (const char* env = std::getenv("RBSLAM_DATA_DIR")) data = env;
   int max_frames = 150, reps = 3;

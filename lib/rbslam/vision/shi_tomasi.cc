@@ -36,6 +36,53 @@ void SiftDown(C* heap, std::size_t n, std::size_t i) {
   }
 }
 
+// Row kernels with restrict pointers (the rows never overlap), so they vectorise.
+void SobelProducts(const std::uint8_t* __restrict a, const std::uint8_t* __restrict m,
+                   const std::uint8_t* __restrict b, std::int32_t* __restrict pxx,
+                   std::int32_t* __restrict pxy, std::int32_t* __restrict pyy, std::int32_t w) {
+  for (std::int32_t x = 1; x < w - 1; ++x) {
+    const std::int32_t gx =
+        (a[x + 1] - a[x - 1]) + 2 * (m[x + 1] - m[x - 1]) + (b[x + 1] - b[x - 1]);
+    const std::int32_t gy = (b[x - 1] - a[x - 1]) + 2 * (b[x] - a[x]) + (b[x + 1] - a[x + 1]);
+    pxx[x] = gx * gx;
+    pxy[x] = gx * gy;
+    pyy[x] = gy * gy;
+  }
+}
+
+void CopyRow(const std::int32_t* __restrict src, std::int32_t* __restrict dst, std::int32_t n) {
+  for (std::int32_t x = 0; x < n; ++x) dst[x] = src[x];
+}
+
+void AddRow(const std::int32_t* __restrict src, std::int32_t* __restrict dst, std::int32_t n) {
+  for (std::int32_t x = 0; x < n; ++x) dst[x] += src[x];
+}
+
+void MinEigenvalueRow(const std::int32_t* __restrict a, const std::int32_t* __restrict b,
+                      const std::int32_t* __restrict c, float* __restrict out, std::int32_t n) {
+  for (std::int32_t x = 0; x < n; ++x) {
+    const float fa = static_cast<float>(a[x]);
+    const float fb = static_cast<float>(b[x]);
+    const float fc = static_cast<float>(c[x]);
+    const float half_diff = 0.5f * (fa - fc);
+    out[x] = 0.5f * (fa + fc) - std::sqrt(half_diff * half_diff + fb * fb);
+  }
+}
+
+/// flags[x] = 1 when row[x] > 0, >= bound, strictly greater than the neighbours before it in
+/// raster order (the row above, the left one) and >= the ones after; else 0. x in [x0, x1).
+void NmsFlags(const float* __restrict up, const float* __restrict row,
+              const float* __restrict down, float bound, float* __restrict flags,
+              std::int32_t x0, std::int32_t x1) {
+  for (std::int32_t x = x0; x < x1; ++x) {
+    const float v = row[x];
+    const bool keep = (v > 0.0f) & (v >= bound) & (v > up[x - 1]) & (v > up[x]) &
+                      (v > up[x + 1]) & (v > row[x - 1]) & (v >= row[x + 1]) &
+                      (v >= down[x - 1]) & (v >= down[x]) & (v >= down[x + 1]);
+    flags[x] = keep ? 1.0f : 0.0f;
+  }
+}
+
 }  // namespace
 
 Status ShiTomasiParams::Validate() const {
@@ -72,33 +119,21 @@ void IShiTomasiDetector::ForEachResponseRow(ConstGreyView image, std::int32_t bl
   std::int32_t* pyy = products_ + 2 * stride;
   float* row_out = response_rows_;  // the sink copies what it keeps
   for (std::int32_t gy = 1; gy <= h - 2; ++gy) {
-    const std::uint8_t* a = image.row(gy - 1);
-    const std::uint8_t* m = image.row(gy);
-    const std::uint8_t* b = image.row(gy + 1);
-    for (std::int32_t x = 1; x < w - 1; ++x) {
-      const std::int32_t gx = (a[x + 1] - a[x - 1]) + 2 * (m[x + 1] - m[x - 1]) +
-                              (b[x + 1] - b[x - 1]);
-      const std::int32_t gyv = (b[x - 1] - a[x - 1]) + 2 * (b[x] - a[x]) + (b[x + 1] - a[x + 1]);
-      pxx[x] = gx * gx;
-      pxy[x] = gx * gyv;
-      pyy[x] = gyv * gyv;
-    }
+    SobelProducts(image.row(gy - 1), image.row(gy), image.row(gy + 1), pxx, pxy, pyy, w);
     // Horizontal box sums centred on x in [r, w - r), stored in ring slot (gy - 1) % block.
-    // (Plain passes over the row, no running sum: they vectorise.)
     const std::size_t slot = static_cast<std::size_t>((gy - 1) % block_size);
     std::int32_t* hxx = hsum_ring_ + slot * 3 * stride;
     std::int32_t* hxy = hxx + stride;
     std::int32_t* hyy = hxy + stride;
-    for (std::int32_t x = r; x < w - r; ++x) {
-      hxx[x] = pxx[x - hb];
-      hxy[x] = pxy[x - hb];
-      hyy[x] = pyy[x - hb];
-    }
-    for (std::int32_t k = 1 - hb; k <= hb; ++k) {
-      for (std::int32_t x = r; x < w - r; ++x) {
-        hxx[x] += pxx[x + k];
-        hxy[x] += pxy[x + k];
-        hyy[x] += pyy[x + k];
+    const std::int32_t n = w - 2 * r;  // centres r .. w - r - 1
+    if (n > 0) {
+      CopyRow(pxx + r - hb, hxx + r, n);
+      CopyRow(pxy + r - hb, hxy + r, n);
+      CopyRow(pyy + r - hb, hyy + r, n);
+      for (std::int32_t k = 1 - hb; k <= hb; ++k) {
+        AddRow(pxx + r + k, hxx + r, n);
+        AddRow(pxy + r + k, hxy + r, n);
+        AddRow(pyy + r + k, hyy + r, n);
       }
     }
     if (gy - 1 < block_size - 1) continue;  // fewer than block_size rows so far
@@ -107,29 +142,19 @@ void IShiTomasiDetector::ForEachResponseRow(ConstGreyView image, std::int32_t bl
     // Vertical sum of the block_size ring rows (into the products rows, free now), then
     // lambda_min.
     const std::int32_t x0 = margin;
-    const std::int32_t x1 = w - margin;
-    for (std::int32_t x = x0; x < x1; ++x) {
-      pxx[x] = hsum_ring_[x];
-      pxy[x] = hsum_ring_[stride + static_cast<std::size_t>(x)];
-      pyy[x] = hsum_ring_[2 * stride + static_cast<std::size_t>(x)];
-    }
-    for (std::int32_t k = 1; k < block_size; ++k) {
-      const std::int32_t* rxx = hsum_ring_ + static_cast<std::size_t>(k) * 3 * stride;
-      const std::int32_t* rxy = rxx + stride;
-      const std::int32_t* ryy = rxy + stride;
-      for (std::int32_t x = x0; x < x1; ++x) {
-        pxx[x] += rxx[x];
-        pxy[x] += rxy[x];
-        pyy[x] += ryy[x];
-      }
-    }
+    const std::int32_t nv = w - 2 * margin;
     for (std::int32_t x = 0; x < w; ++x) row_out[x] = 0.0f;
-    for (std::int32_t x = x0; x < x1; ++x) {
-      const float fa = static_cast<float>(pxx[x]);
-      const float fb = static_cast<float>(pxy[x]);
-      const float fc = static_cast<float>(pyy[x]);
-      const float half_diff = 0.5f * (fa - fc);
-      row_out[x] = 0.5f * (fa + fc) - std::sqrt(half_diff * half_diff + fb * fb);
+    if (nv > 0) {
+      CopyRow(hsum_ring_ + x0, pxx + x0, nv);
+      CopyRow(hsum_ring_ + stride + x0, pxy + x0, nv);
+      CopyRow(hsum_ring_ + 2 * stride + x0, pyy + x0, nv);
+      for (std::int32_t k = 1; k < block_size; ++k) {
+        const std::int32_t* rk = hsum_ring_ + static_cast<std::size_t>(k) * 3 * stride;
+        AddRow(rk + x0, pxx + x0, nv);
+        AddRow(rk + stride + x0, pxy + x0, nv);
+        AddRow(rk + 2 * stride + x0, pyy + x0, nv);
+      }
+      MinEigenvalueRow(pxx + x0, pxy + x0, pyy + x0, row_out + x0, nv);
     }
     sink(yc, static_cast<const float*>(row_out));
   }
@@ -203,13 +228,15 @@ Status IShiTomasiDetector::Detect(ConstGreyView image, const ShiTomasiParams& pa
   // The final threshold is quality x the best maximum, and the best so far is a lower bound of
   // it: maxima below quality x best-so-far can never pass and are not stored.
   float best_so_far = 0.0f;
+  float* flags = response_rows_;  // free while a row is suppressed (the sink copied it)
   auto nms_row = [&](const float* up, const float* row, const float* down, std::int32_t y) {
+    // Branch-free pass (vectorises): 1 where row[x] is a maximum above the current bound.
+    const float bound = params.quality_level * best_so_far;
+    NmsFlags(up, row, down, bound, flags, margin, w - margin);
     for (std::int32_t x = margin; x < w - margin; ++x) {
+      if (flags[x] == 0.0f) continue;
       const float v = row[x];
-      if (!(v > 0.0f) || v < params.quality_level * best_so_far) continue;
-      // Earlier in raster order: strictly greater; later: greater or equal.
-      if (!(v > up[x - 1] && v > up[x] && v > up[x + 1] && v > row[x - 1])) continue;
-      if (!(v >= row[x + 1] && v >= down[x - 1] && v >= down[x] && v >= down[x + 1])) continue;
+      if (v < params.quality_level * best_so_far) continue;  // the bound rose in this row
       if (v > best_so_far) best_so_far = v;
       PushCandidate(Candidate{v, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)});
     }
