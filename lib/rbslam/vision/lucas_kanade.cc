@@ -220,16 +220,23 @@ TrackStatus LucasKanade::TrackPoint(const IPyramid& from, const IPyramid& to, co
       continue;
     }
     SampleTemplate(I, tx, ty, win);
-    float a11 = 0.0f, a12 = 0.0f, a22 = 0.0f;
+    // G (Eq. 24) on 4-float vectors over the padded rows (padding gradients are zero).
+    V4 s11 = {0.0f, 0.0f, 0.0f, 0.0f}, s12 = s11, s22 = s11;
+    const std::int32_t padded = PaddedWidth(win);
     for (std::int32_t y = 0; y < win; ++y) {
       const float* dx = gx_ + y * kStride;
       const float* dy = gy_ + y * kStride;
-      for (std::int32_t x = 0; x < win; ++x) {
-        a11 += dx[x] * dx[x];
-        a12 += dx[x] * dy[x];
-        a22 += dy[x] * dy[x];
+      for (std::int32_t x = 0; x < padded; x += 4) {
+        const V4 u = Load4(dx + x);
+        const V4 w = Load4(dy + x);
+        s11 += u * u;
+        s12 += u * w;
+        s22 += w * w;
       }
     }
+    const float a11 = (s11[0] + s11[1]) + (s11[2] + s11[3]);
+    const float a12 = (s12[0] + s12[1]) + (s12[2] + s12[3]);
+    const float a22 = (s22[0] + s22[1]) + (s22[2] + s22[3]);
     // OpenCV's normalisation (see the header): G / 1024 and lambda_min / N.
     const float c11 = a11 * (1.0f / 1024.0f);
     const float c12 = a12 * (1.0f / 1024.0f);
