@@ -78,7 +78,6 @@ int DecodeRows(jpeg_decompress_struct* cinfo, JpegErrorManager* manager, GreyRow
 Status DecodeJpegInto(Span<const std::uint8_t> data, const GreyTarget& target,
                       vision::GreyView* out, ReadError* error) {
   if (data.empty()) return error->Set(Status::DataLoss(), 0, "JPEG: empty data");
-  if (data.size() > 0xFFFFFFFFULL) return error->Set(Status::OutOfRange(), 0, "JPEG: over 4 GB");
   jpeg_decompress_struct cinfo;
   std::memset(&cinfo, 0, sizeof(cinfo));
   JpegErrorManager manager;

@@ -110,10 +110,12 @@ Status DecodePnmInto(Span<const std::uint8_t> data, const GreyTarget& target,
       return error->Set(Status::DataLoss(), cursor.line(), "PNM: no raster");
     }
     cursor.Skip(1);  // the single whitespace byte after maxval
-    const std::size_t needed = static_cast<std::size_t>(width) * height * channels * bytes_per_sample;
-    if (cursor.remaining() < needed) {
-      return error->Set(Status::DataLoss(), 0, "PNM: truncated raster (%zu of %zu bytes)",
-                        cursor.remaining(), needed);
+    // 64-bit: W x H x 3 x 2 can pass 4 GB on 32-bit hosts before the storage check bounds it.
+    const std::uint64_t needed = std::uint64_t{width} * height * channels * bytes_per_sample;
+    if (std::uint64_t{cursor.remaining()} < needed) {
+      return error->Set(Status::DataLoss(), 0, "PNM: truncated raster (%llu of %llu bytes)",
+                        static_cast<unsigned long long>(cursor.remaining()),
+                        static_cast<unsigned long long>(needed));
     }
   }
   const std::uint8_t* p = cursor.here();

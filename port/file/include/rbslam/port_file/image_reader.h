@@ -93,9 +93,6 @@ class ImageDecoder {
   Status DecodePnm(Span<const std::uint8_t> pnm, Span<std::uint8_t> storage,
                    vision::GreyView* out, ReadError* error, int downsample = 1);
 
-  /// Scratch for the implementation (row buffers); public so the format back ends can use it.
-  std::vector<std::uint8_t>& rows() { return rows_; }
-
  private:
   /// `storage` null: header only (size). Dispatches on the magic bytes.
   Status DecodeAny(Span<const std::uint8_t> data, Span<std::uint8_t> storage,

@@ -7,7 +7,8 @@
 // DataLoss: corrupt; OutOfRange: larger than the storage; DataLoss: a size that differs from
 // the camera's resolution when the source has a camera) fails with error() naming the image
 // file and, in the reason, the list file's line; that frame is then skipped (the next call reads
-// the following one), and `out` is untouched.
+// the following one), and `out` is untouched. Frame::index is the frame's position in the list
+// (so it counts from 0 since Open(), skipped frames and Seek() included).
 // Camera(): the camera set by the source (EuRoC, Tsukuba) or by SetCamera(), at the delivered
 // (downsampled) resolution; NotFound otherwise.
 // Downsampled intrinsics (ScaleForDownsample): fx / 2, fy / 2, cx' = (cx - 0.5) / 2,
