@@ -28,31 +28,33 @@ SceneConfig NoiseFree(SceneConfig c) {
 }  // namespace
 
 TEST_CASE("Noise-free observations are the projections of their landmarks") {
+  // Counted per property and checked once (thousands of observations; keeps Debug/ASan fast).
   for (const SceneConfig& base : {SceneConfig::Circle(), SceneConfig::Line()}) {
     const Scene s = Make(NoiseFree(base));
-    std::size_t checked = 0;
+    std::size_t checked = 0, bad_flags = 0, bad_pixel = 0, bad_bearing = 0, bad_back = 0;
     for (const Frame& f : s.frames) {
       const Se3d camera_T_world = f.world_T_camera.Inverse();
       for (const Observation& o : f.observations) {
-        REQUIRE(!o.is_outlier);
-        REQUIRE(o.track_id == o.landmark_id);
+        if (o.is_outlier || o.track_id != o.landmark_id) ++bad_flags;
         const Vec3d p_camera = camera_T_world * s.landmarks[o.landmark_id];
-        Vec2f uv;
+        Vec2f uv = Vec2f::Zero();
         REQUIRE(s.camera.Project(p_camera.cast<float>(), &uv));
-        CHECK(o.pixel.x() == uv.x());  // the same arithmetic: bit-identical
-        CHECK(o.pixel.y() == uv.y());
-        // The bearing points at the landmark: angle below 1e-6 rad (float rounding).
+        // The same arithmetic: bit-identical.
+        if (o.pixel.x() != uv.x() || o.pixel.y() != uv.y()) ++bad_pixel;
+        // The bearing points at the landmark (angle below 1e-6 rad, float rounding), unit norm.
         const double sin_angle = o.bearing.cast<double>().cross(p_camera.normalized()).norm();
-        CHECK(sin_angle < 1e-6);
-        CHECK(std::fabs(o.bearing.norm() - 1.0f) < 1e-6f);
+        if (!(sin_angle < 1e-6) || !(std::fabs(o.bearing.norm() - 1.0f) < 1e-6f)) ++bad_bearing;
         // And it reprojects onto the pixel.
         Vec2f back = Vec2f::Zero();
-        REQUIRE(s.camera.Project(o.bearing, &back));
-        CHECK((back - o.pixel).norm() < 1e-3f);
+        if (!s.camera.Project(o.bearing, &back) || !((back - o.pixel).norm() < 1e-3f)) ++bad_back;
         ++checked;
       }
     }
     CHECK(checked > 500);
+    CHECK(bad_flags == 0);
+    CHECK(bad_pixel == 0);
+    CHECK(bad_bearing == 0);
+    CHECK(bad_back == 0);
   }
 }
 
@@ -113,7 +115,7 @@ TEST_CASE("Visibility: circle sees every landmark, line tracks enter and leave")
   for (const Frame& f : c.frames) CHECK(f.observations.size() == c.landmarks.size());
 
   const Scene l = Make(NoiseFree(SceneConfig::Line()));
-  std::size_t min_seen = 1000, max_seen = 0;
+  std::size_t min_seen = 1000, max_seen = 0, bad_visible = 0, missed = 0;
   std::vector<int> first(l.landmarks.size(), -1), last(l.landmarks.size(), -1),
       count(l.landmarks.size(), 0);
   for (const Frame& f : l.frames) {
@@ -122,8 +124,7 @@ TEST_CASE("Visibility: circle sees every landmark, line tracks enter and leave")
     for (const Observation& o : f.observations) {
       // Every observation is a landmark in front of the camera, inside the image.
       const Vec3d p_camera = f.world_T_camera.Inverse() * l.landmarks[o.landmark_id];
-      CHECK(p_camera.z() > 0.1);
-      CHECK(l.camera.IsInImage(o.pixel, 2.0f));
+      if (!(p_camera.z() > 0.1) || !l.camera.IsInImage(o.pixel, 2.0f)) ++bad_visible;
       if (first[o.landmark_id] < 0) first[o.landmark_id] = static_cast<int>(f.index);
       last[o.landmark_id] = static_cast<int>(f.index);
       ++count[o.landmark_id];
@@ -132,9 +133,13 @@ TEST_CASE("Visibility: circle sees every landmark, line tracks enter and leave")
     std::set<std::uint32_t> seen;
     for (const Observation& o : f.observations) seen.insert(o.landmark_id);
     for (std::uint32_t i = 0; i < l.landmarks.size(); ++i) {
-      if (seen.count(i) == 0) CHECK_FALSE(ProjectLandmark(l, f.world_T_camera, l.landmarks[i], nullptr));
+      if (seen.count(i) == 0 && ProjectLandmark(l, f.world_T_camera, l.landmarks[i], nullptr)) {
+        ++missed;
+      }
     }
   }
+  CHECK(bad_visible == 0);
+  CHECK(missed == 0);
   std::printf("line scene: %zu..%zu landmarks in view per frame\n", min_seen, max_seen);
   CHECK(min_seen >= 15);
   CHECK(max_seen < l.landmarks.size());  // never the whole wall at once
@@ -210,22 +215,24 @@ TEST_CASE("Outlier fraction honoured; mistracked outliers keep their ids; noise 
   const Scene clean = Make(config);
   std::size_t total = 0, outliers = 0;
   double sum2 = 0.0;
-  std::size_t inliers = 0;
+  std::size_t inliers = 0, bad = 0;
   for (std::size_t k = 0; k < s.frames.size(); ++k) {
     const Frame& f = s.frames[k];
     std::size_t frame_outliers = 0;
     REQUIRE(f.observations.size() == clean.frames[k].observations.size());
     for (std::size_t j = 0; j < f.observations.size(); ++j) {
       const Observation& o = f.observations[j];
-      CHECK(o.track_id == o.landmark_id);
-      CHECK(s.camera.IsInImage(o.pixel));
+      if (o.track_id != o.landmark_id || !s.camera.IsInImage(o.pixel)) ++bad;
       Vec2f truth;
-      REQUIRE(ProjectLandmark(s, f.world_T_camera, s.landmarks[o.landmark_id], &truth));
+      if (!ProjectLandmark(s, f.world_T_camera, s.landmarks[o.landmark_id], &truth)) {
+        ++bad;
+        continue;
+      }
       if (o.is_outlier) {
         ++frame_outliers;
       } else {
         // The inliers' noise does not depend on the outlier settings (separate streams).
-        CHECK(o.pixel == clean.frames[k].observations[j].pixel);
+        if (o.pixel != clean.frames[k].observations[j].pixel) ++bad;
         sum2 += static_cast<double>((o.pixel - truth).squaredNorm());
         ++inliers;
       }
@@ -235,6 +242,7 @@ TEST_CASE("Outlier fraction honoured; mistracked outliers keep their ids; noise 
     total += f.observations.size();
     outliers += frame_outliers;
   }
+  CHECK(bad == 0);
   CHECK(static_cast<double>(outliers) / static_cast<double>(total) == doctest::Approx(0.2));
   const double sigma = std::sqrt(sum2 / (2.0 * static_cast<double>(inliers)));
   CHECK(sigma == doctest::Approx(0.5).epsilon(0.05));
@@ -244,10 +252,14 @@ TEST_CASE("Outlier fraction honoured; mistracked outliers keep their ids; noise 
     for (const Observation& o : f.observations) {
       if (!o.is_outlier) continue;
       Vec2f truth;
-      REQUIRE(ProjectLandmark(s, f.world_T_camera, s.landmarks[o.landmark_id], &truth));
+      if (!ProjectLandmark(s, f.world_T_camera, s.landmarks[o.landmark_id], &truth)) {
+        ++bad;
+        continue;
+      }
       outlier_dist += static_cast<double>((o.pixel - truth).norm());
     }
   }
+  CHECK(bad == 0);
   CHECK(outlier_dist / static_cast<double>(outliers) > 50.0);
 }
 
@@ -257,26 +269,26 @@ TEST_CASE("Spurious-track outliers get fresh track ids and no landmark") {
   config.outlier_fraction = 0.3f;
   const Scene s = Make(config);
   std::set<std::uint32_t> spurious;
-  std::size_t outliers = 0;
+  std::size_t outliers = 0, bad = 0;
   for (const Frame& f : s.frames) {
     const auto n = f.observations.size();
     std::size_t frame_outliers = 0;
     for (std::size_t j = 0; j < n; ++j) {
       const Observation& o = f.observations[j];
-      if (j > 0) CHECK(f.observations[j - 1].track_id < o.track_id);  // sorted by track
+      if (j > 0 && !(f.observations[j - 1].track_id < o.track_id)) ++bad;  // sorted by track
       if (o.is_outlier) {
         ++frame_outliers;
-        CHECK(o.landmark_id == kNoLandmark);
-        CHECK(o.track_id >= config.num_landmarks);
-        CHECK(spurious.insert(o.track_id).second);  // never reused
-      } else {
-        CHECK(o.track_id == o.landmark_id);
+        if (o.landmark_id != kNoLandmark || o.track_id < config.num_landmarks) ++bad;
+        if (!spurious.insert(o.track_id).second) ++bad;  // never reused
+      } else if (o.track_id != o.landmark_id) {
+        ++bad;
       }
     }
     CHECK(frame_outliers ==
           static_cast<std::size_t>(std::floor(0.3 * static_cast<double>(n) + 0.5)));
     outliers += frame_outliers;
   }
+  CHECK(bad == 0);
   CHECK(spurious.size() == outliers);
   CHECK(outliers > 100);
 }
