@@ -10,7 +10,8 @@
 //      block_size rows of horizontally box-summed products (exact int32 sums, float eigenvalue);
 //   2. 3x3 non-maximum suppression (strictly greater than the neighbours before it in raster
 //      order, >= the ones after: one pixel per plateau), response > 0;
-//   3. the kMaxCandidates best maxima kept (min-heap), then those >= quality_level x the best;
+//   3. the kMaxCandidates best maxima kept (min-heap; maxima below quality_level x the best so
+//      far are skipped, they cannot pass), then those >= quality_level x the best;
 //   4. greedy in order of decreasing response (ties: smaller y, then smaller x): skipped when
 //      the mask is 0 there, within exclusion_radius of an excluded point (live tracks), within
 //      min_distance of an accepted corner, or its bucket (grid_cols x grid_rows cells) already
