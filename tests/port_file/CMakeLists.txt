@@ -15,5 +15,6 @@ rbslam_add_test_suite(port_file SOURCES
   sources_test.cc
   tsukuba_test.cc
   image_resize_test.cc
+  real_images_test.cc
   DEPS rbslam::port_file PNG::PNG JPEG::JPEG
 )

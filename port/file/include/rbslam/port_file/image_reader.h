@@ -13,7 +13,9 @@
 //    by libpng's png_set_scale_16 (v8 = round(v16 * 255 / 65535)).
 //  * JPEG: baseline and progressive. Colour JPEGs are decoded straight to their luma plane
 //    (libjpeg's JCS_GRAYSCALE output: the Y of JFIF YCbCr, which is BT.601 luma by definition of
-//    the format); this is not bit-identical to RgbToGrey() applied to the decoded RGB (+-1).
+//    the format). That equals RgbToGrey() of the decoded RGB up to rounding except where the
+//    YCbCr -> RGB conversion clips a channel (measured on a Tsukuba frame: mean |difference|
+//    0.002, max 7 grey levels; tests/port_file/real_images_test.cc).
 //    Any libjpeg warning (corrupt or truncated data: "Premature end of JPEG file", "Corrupt JPEG
 //    data") is treated as an error (DataLoss).
 //
