@@ -19,6 +19,11 @@ rbslam_relaxed(rbslam_mono_eval)
 
 add_executable(rbslam_eval src/eval_main.cc)
 target_link_libraries(rbslam_eval PRIVATE rbslam_mono_eval)
+# The Tsukuba and EuRoC ground-truth formats come from port_file (absent without zlib).
+if(TARGET rbslam_port_file)
+  target_link_libraries(rbslam_eval PRIVATE rbslam::port_file)
+  target_compile_definitions(rbslam_eval PRIVATE RBSLAM_EVAL_HAVE_PORT_FILE=1)
+endif()
 rbslam_relaxed(rbslam_eval)
 
 if(RBSLAM_BUILD_TESTS)
@@ -50,6 +55,21 @@ if(RBSLAM_BUILD_TESTS)
     ${_data}/line_gt.txt ${_data}/line_gt.txt)
   rbslam_eval_case(bad_axes 2 "--top-axes needs two different letters"
     ${_data}/gt_circle.txt ${_data}/est_sim3.txt --top-axes xx)
+  rbslam_eval_case(flipped_axes 0 "plot: "
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --top-axes xz --side-axes z-y
+    --plot ${CMAKE_CURRENT_BINARY_DIR}/eval_flipped.svg)
+  rbslam_eval_case(bad_axes_trailing 2 "--side-axes needs two different letters"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --side-axes x-yz)
+  rbslam_eval_case(bad_format 2 "--gt-format must be tum, tsukuba or euroc"
+    ${_data}/gt_circle.txt ${_data}/est_sim3.txt --gt-format kitti)
+  # Real data (../shared/data): the Tsukuba ground truth against itself written as TUM.
+  set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba/groundtruth.txt)
+  if(TARGET rbslam_port_file AND EXISTS ${_tsukuba})
+    rbslam_eval_case(tsukuba_self 0 "150 poses.*associated 150.*ATE \\[m\\]: rmse 0\\.000000.*of the 3\\.[0-9]+ m path"
+      ${_tsukuba} ${_tsukuba} --gt-format tsukuba --est-format tsukuba --se3)
+  else()
+    message(STATUS "rbslam_eval: ctest eval_tsukuba_self skipped (no ${_tsukuba} or no port_file)")
+  endif()
   rbslam_eval_case(delta_seconds 0 "RPE \\(delta 0\\.5 s, "
     ${_data}/gt_circle.txt ${_data}/est_sim3.txt --delta 0.5 --delta-unit s)
   rbslam_eval_case(bad_row 3 "bad_row\\.txt:4: expected 8 numbers"

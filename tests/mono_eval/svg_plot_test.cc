@@ -86,15 +86,15 @@ TEST_CASE("SVG plot: both views, legend, escaped labels, ellipses of the project
   CHECK(svg.find("</svg>") != std::string::npos);
   CHECK(Count(svg, "<polyline") == 4);  // 2 paths x 2 views
   CHECK(Count(svg, "<polygon") == 4);   // 2 valid covariances x 2 views
-  CHECK(svg.find("top view (x-y)") != std::string::npos);
-  CHECK(svg.find("side view (x-z)") != std::string::npos);
+  CHECK(svg.find("top view (x, y)") != std::string::npos);
+  CHECK(svg.find("side view (x, z)") != std::string::npos);
   CHECK(svg.find(">x [m]<") != std::string::npos);
   CHECK(svg.find(">y [m]<") != std::string::npos);
   CHECK(svg.find(">z [m]<") != std::string::npos);
   CHECK(svg.find("estimate &lt;aligned&gt; &amp; scaled") != std::string::npos);
   CHECK(svg.find("2-sigma ellipse") != std::string::npos);
   CHECK(svg.find("ATE 0.1 m") != std::string::npos);
-  // The 2-sigma ellipse: half axes 2 sigma. Top view (x-y): 2 x 1 m; side view (x-z): 2 x 0.4 m,
+  // The 2-sigma ellipse: half axes 2 sigma. Top view (x-y): 2 x 1 m; side view (x, z): 2 x 0.4 m,
   // both at the same scale (px per m), so the ratios are 2 and 5 and the x extents are equal.
   double w0, h0, w1, h1;
   PolygonExtent(svg, 0, &w0, &h0);
@@ -106,7 +106,7 @@ TEST_CASE("SVG plot: both views, legend, escaped labels, ellipses of the project
   o.side_axes[0] = 1;
   o.side_axes[1] = 2;
   REQUIRE(WriteSvgPlot(path.c_str(), plot, o, &error).ok());
-  CHECK(ReadAll(path).find("side view (y-z)") != std::string::npos);
+  CHECK(ReadAll(path).find("side view (y, z)") != std::string::npos);
 }
 
 TEST_CASE("SVG plot: bad options and unwritable files") {
@@ -132,4 +132,29 @@ TEST_CASE("SVG plot: bad options and unwritable files") {
   CHECK(WriteSvgPlot("/nonexistent_dir/x.svg", plot, o, &error) == Status::Unavailable());
   CHECK(error.find("cannot write") != std::string::npos);
   REQUIRE(WriteSvgPlot(path.c_str(), plot, o, &error).ok());  // a single segment is fine
+}
+
+TEST_CASE("SVG plot: a flipped axis mirrors the view and is labelled -axis") {
+  Plot plot;
+  PlotPath p;
+  p.positions = {Vec3d(0, 0, 0), Vec3d(0, 1, 0)};  // going +y
+  plot.paths = {p};
+  PlotOptions o;
+  std::string error;
+  const std::string path = Tmp("flip.svg");
+  auto second_minus_first_y = [&]() {
+    const std::string svg = ReadAll(path);
+    const std::size_t at = svg.find("points=\"", svg.find("<polyline")) + 8;
+    double x0, y0, x1, y1;
+    REQUIRE(std::sscanf(svg.c_str() + at, "%lf,%lf %lf,%lf", &x0, &y0, &x1, &y1) == 4);
+    return y1 - y0;
+  };
+  REQUIRE(WriteSvgPlot(path.c_str(), plot, o, &error).ok());
+  CHECK(second_minus_first_y() < -10.0);  // +y is up on the page (smaller SVG y)
+  o.top_flip[1] = true;
+  REQUIRE(WriteSvgPlot(path.c_str(), plot, o, &error).ok());
+  CHECK(second_minus_first_y() > 10.0);   // -y up: the path goes down
+  const std::string svg = ReadAll(path);
+  CHECK(svg.find("top view (x, -y)") != std::string::npos);
+  CHECK(svg.find(">-y [m]<") != std::string::npos);
 }

@@ -5,6 +5,7 @@
 // Usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S] [--delta N]
 //                    [--delta-unit frames|s] [--no-fallback] [--plot OUT.svg]
 //                    [--landmarks FILE] [--gt-landmarks FILE] [--errors OUT.csv]
+//                    [--gt-format tum|tsukuba|euroc] [--est-format F] [--period S]
 //                    [--top-axes xy] [--side-axes xz]
 // Exit codes: 0 ok, 2 bad arguments, 3 unreadable file / bad row (file:line) / plot not
 // written, 4 too few associated poses or a degenerate alignment.
@@ -18,6 +19,9 @@
 #include "mono_eval/evaluate.h"
 #include "mono_eval/landmark_io.h"
 #include "mono_eval/svg_plot.h"
+#if RBSLAM_EVAL_HAVE_PORT_FILE
+#include "rbslam/port_file/trajectory_reader.h"
+#endif
 
 namespace {
 
@@ -35,7 +39,8 @@ void Usage(std::FILE* f) {
                "usage: rbslam_eval GT.txt EST.txt [--sim3|--se3] [--max-dt S] [--offset S]\n"
                "                   [--delta N] [--delta-unit frames|s] [--no-fallback]\n"
                "                   [--plot OUT.svg] [--landmarks FILE] [--gt-landmarks FILE]\n"
-               "                   [--errors OUT.csv] [--top-axes xy]\n"
+               "                   [--errors OUT.csv] [--gt-format F] [--est-format F]\n"
+               "                   [--period S] [--top-axes xy]\n"
                "                   [--side-axes xz]\n"
                "  GT, EST       TUM trajectories: 'timestamp tx ty tz qx qy qz qw' per line\n"
                "  --sim3        align with scale (default; monocular runs)\n"
@@ -50,7 +55,13 @@ void Usage(std::FILE* f) {
                "                frame (aligned like the trajectory), for the plot\n"
                "  --gt-landmarks F  the same format, in the ground-truth frame (not aligned)\n"
                "  --errors F    CSV of the per-pose errors after the alignment\n"
-               "  --top-axes, --side-axes  two of x, y, z for the views (default xy, xz)\n"
+               "  --gt-format, --est-format  tum (default), tsukuba (groundtruth.txt of the\n"
+               "                New Tsukuba set: 12 numbers per frame, cm) or euroc (ASL\n"
+               "                state_groundtruth_estimate0/data.csv: the IMU body pose)\n"
+               "  --period S    time between Tsukuba frames [s] (default 1, as TsukubaSource)\n"
+               "  --top-axes, --side-axes  two of x, y, z for the views (default xy, xz), each\n"
+               "                optionally flipped with '-': e.g. xz and z-y for a world in\n"
+               "                camera axes (y down, z forward)\n"
                "exit: 0 ok, 2 bad arguments, 3 unreadable/bad file, 4 too few associated poses\n");
 }
 
@@ -62,13 +73,58 @@ bool ParseNumber(const char* s, double* out) {
   return true;
 }
 
-bool ParseAxes(const char* s, int out[2]) {
-  if (std::strlen(s) != 2) return false;
+// Two axes, each one of x, y, z, optionally preceded by '-' (flipped): "xy", "xz", "z-y".
+bool ParseAxes(const char* s, int out[2], bool flip[2]) {
   for (int k = 0; k < 2; ++k) {
-    if (s[k] < 'x' || s[k] > 'z') return false;
-    out[k] = s[k] - 'x';
+    flip[k] = *s == '-';
+    if (flip[k]) ++s;
+    if (*s < 'x' || *s > 'z') return false;
+    out[k] = *s - 'x';
+    ++s;
   }
-  return out[0] != out[1];
+  return *s == '\0' && out[0] != out[1];
+}
+
+enum class Format { kTum, kTsukuba, kEuroc };
+
+bool ParseFormat(const char* s, Format* f) {
+  if (std::strcmp(s, "tum") == 0) {
+    *f = Format::kTum;
+  } else if (std::strcmp(s, "tsukuba") == 0) {
+    *f = Format::kTsukuba;
+  } else if (std::strcmp(s, "euroc") == 0) {
+    *f = Format::kEuroc;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// Reads a trajectory in `format`; the non-TUM formats go through port_file's readers.
+Status ReadPoses(const char* path, Format format, double period_s, std::vector<StampedPose>* poses,
+                 std::string* error) {
+  if (format == Format::kTum) return ReadTumTrajectory(path, poses, error);
+#if RBSLAM_EVAL_HAVE_PORT_FILE
+  std::vector<port_file::StampedPose> in;
+  port_file::ReadError e;
+  e.file = path;
+  const Status s = format == Format::kTsukuba
+                       ? port_file::ReadTsukubaGroundTruth(path, &in, &e, period_s)
+                       : port_file::ReadEurocGroundTruth(path, &in, &e);
+  if (!s.ok()) {
+    *error = std::string(path) + (e.line > 0 ? ":" + std::to_string(e.line) : std::string()) +
+             ": " + (e.reason[0] != '\0' ? e.reason : s.str());
+    return s;
+  }
+  poses->clear();
+  for (const port_file::StampedPose& p : in) poses->push_back({p.timestamp_s, p.world_T_camera});
+  return Status::Ok();
+#else
+  static_cast<void>(period_s);
+  static_cast<void>(poses);
+  *error = std::string(path) + ": this build has no port_file (only the TUM format)";
+  return Status::Unavailable();
+#endif
 }
 
 struct Args {
@@ -78,9 +134,14 @@ struct Args {
   const char* landmarks = nullptr;
   const char* gt_landmarks = nullptr;
   const char* errors = nullptr;
+  Format gt_format = Format::kTum;
+  Format est_format = Format::kTum;
+  double period_s = 1.0;
   EvalOptions options;
   int top_axes[2] = {0, 1};
   int side_axes[2] = {0, 2};
+  bool top_flip[2] = {false, false};
+  bool side_flip[2] = {false, false};
 };
 
 // Returns -1 to go on, else the exit code.
@@ -125,6 +186,19 @@ int ParseArgs(int argc, char** argv, Args* a) {
         }
         a->options.rpe.delta = v;
       }
+    } else if (s == "--gt-format" || s == "--est-format") {
+      if (!need_value()) return kExitArgs;
+      if (!ParseFormat(argv[++i], s == "--gt-format" ? &a->gt_format : &a->est_format)) {
+        std::fprintf(stderr, "rbslam_eval: %s must be tum, tsukuba or euroc, got '%s'\n",
+                     s.c_str(), argv[i]);
+        return kExitArgs;
+      }
+    } else if (s == "--period") {
+      if (!need_value()) return kExitArgs;
+      if (!ParseNumber(argv[++i], &a->period_s) || !(a->period_s > 0.0)) {
+        std::fprintf(stderr, "rbslam_eval: --period needs a number > 0, got '%s'\n", argv[i]);
+        return kExitArgs;
+      }
     } else if (s == "--delta-unit") {
       if (!need_value()) return kExitArgs;
       const std::string u = argv[++i];
@@ -146,9 +220,11 @@ int ParseArgs(int argc, char** argv, Args* a) {
       *dst = argv[++i];
     } else if (s == "--top-axes" || s == "--side-axes") {
       if (!need_value()) return kExitArgs;
-      if (!ParseAxes(argv[++i], s == "--top-axes" ? a->top_axes : a->side_axes)) {
-        std::fprintf(stderr, "rbslam_eval: %s needs two different letters of x, y, z\n",
-                     s.c_str());
+      const bool top = s == "--top-axes";
+      if (!ParseAxes(argv[++i], top ? a->top_axes : a->side_axes,
+                     top ? a->top_flip : a->side_flip)) {
+        std::fprintf(stderr, "rbslam_eval: %s needs two different letters of x, y, z, each "
+                     "optionally after '-' (e.g. xz, z-y)\n", s.c_str());
         return kExitArgs;
       }
     } else if (s.size() > 1 && s[0] == '-') {
@@ -244,7 +320,8 @@ int main(int argc, char** argv) {
   if (parsed >= 0) return parsed;
   std::vector<StampedPose> gt, est;
   std::string error;
-  if (!ReadTumTrajectory(a.gt, &gt, &error).ok() || !ReadTumTrajectory(a.est, &est, &error).ok()) {
+  if (!ReadPoses(a.gt, a.gt_format, a.period_s, &gt, &error).ok() ||
+      !ReadPoses(a.est, a.est_format, a.period_s, &est, &error).ok()) {
     std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
     return kExitFile;
   }
@@ -324,6 +401,10 @@ int main(int argc, char** argv) {
     o.top_axes[1] = a.top_axes[1];
     o.side_axes[0] = a.side_axes[0];
     o.side_axes[1] = a.side_axes[1];
+    for (int k = 0; k < 2; ++k) {
+      o.top_flip[k] = a.top_flip[k];
+      o.side_flip[k] = a.side_flip[k];
+    }
     if (!WriteSvgPlot(a.plot, plot, o, &error).ok()) {
       std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
       return kExitFile;

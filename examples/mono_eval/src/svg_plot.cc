@@ -19,11 +19,18 @@ constexpr double kMinPanelPx = 100.0;  // smallest panel width or height
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
 
+std::string AxisName(int axis, double sign) {
+  return std::string(sign < 0.0 ? "-" : "") + kAxisNames[axis];
+}
+
 struct Panel {
   int u = 0, v = 1;                     // world axes
+  double su = 1.0, sv = 1.0;            // +1, or -1 for a flipped axis
   double u0 = 0, u1 = 1, v0 = 0, v1 = 1;  // data extent [m]
   double left = 0, top = 0, width = 0, height = 0;  // [px]
   double scale = 1;                     // [px / m]
+  double U(const Vec3d& q) const { return su * q[u]; }  // plotted coordinates [m]
+  double V(const Vec3d& q) const { return sv * q[v]; }
   double X(double x) const { return left + (x - u0) * scale; }
   double Y(double y) const { return top + (v1 - y) * scale; }
 };
@@ -49,13 +56,13 @@ double NiceStep(double x) {
   return 10.0 * p;
 }
 
-void Extent(const Plot& plot, int axis, double* lo, double* hi) {
+void Extent(const Plot& plot, int axis, double sign, double* lo, double* hi) {
   *lo = INFINITY;
   *hi = -INFINITY;
   auto add = [&](const Vec3d& p) {
     if (!p.allFinite()) return;
-    *lo = std::min(*lo, p[axis]);
-    *hi = std::max(*hi, p[axis]);
+    *lo = std::min(*lo, sign * p[axis]);
+    *hi = std::max(*hi, sign * p[axis]);
   };
   for (const PlotPath& path : plot.paths) for (const Vec3d& p : path.positions) add(p);
   for (const PlotPoints& pts : plot.points) for (const Vec3d& p : pts.positions) add(p);
@@ -99,14 +106,15 @@ void DrawAxes(std::FILE* f, const Panel& p, const char* name) {
                  p.Y(y) + 4, yv);
   }
   std::fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">%s [m]</text>\n",
-               p.left + 0.5 * p.width, p.top + p.height + 32, kAxisNames[p.u]);
+               p.left + 0.5 * p.width, p.top + p.height + 32, AxisName(p.u, p.su).c_str());
   std::fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" "
                   "transform=\"rotate(-90 %.2f %.2f)\">%s [m]</text>\n",
                p.left - 40, p.top + 0.5 * p.height, p.left - 40, p.top + 0.5 * p.height,
-               kAxisNames[p.v]);
+               AxisName(p.v, p.sv).c_str());
   std::fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"12\" font-weight=\"bold\">%s "
-                  "(%s-%s)</text>\n</g>\n",
-               p.left, p.top - 6, Escape(name).c_str(), kAxisNames[p.u], kAxisNames[p.v]);
+                  "(%s, %s)</text>\n</g>\n",
+               p.left, p.top - 6, Escape(name).c_str(), AxisName(p.u, p.su).c_str(),
+               AxisName(p.v, p.sv).c_str());
 }
 
 void DrawContent(std::FILE* f, const Panel& p, int clip_id, const Plot& plot,
@@ -121,13 +129,13 @@ void DrawContent(std::FILE* f, const Panel& p, int clip_id, const Plot& plot,
                  Escape(path.color).c_str(), path.width_px,
                  path.dashed ? " stroke-dasharray=\"6,3\"" : "");
     for (const Vec3d& q : path.positions) {
-      if (q.allFinite()) std::fprintf(f, "%.2f,%.2f ", p.X(q[p.u]), p.Y(q[p.v]));
+      if (q.allFinite()) std::fprintf(f, "%.2f,%.2f ", p.X(p.U(q)), p.Y(p.V(q)));
     }
     std::fprintf(f, "\"/>\n");
     const Vec3d& s = path.positions.front();
     if (s.allFinite()) {
       std::fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" fill=\"none\" stroke=\"%s\"/>\n",
-                   p.X(s[p.u]), p.Y(s[p.v]), 2.0 + 2.0 * path.width_px, Escape(path.color).c_str());
+                   p.X(p.U(s)), p.Y(p.V(s)), 2.0 + 2.0 * path.width_px, Escape(path.color).c_str());
     }
   }
   for (const PlotPoints& pts : plot.points) {
@@ -137,8 +145,8 @@ void DrawContent(std::FILE* f, const Panel& p, int clip_id, const Plot& plot,
       const Vec3d& q = pts.positions[i];
       if (!c.allFinite() || !q.allFinite()) continue;
       Mat2d c2;
-      c2 << c(p.u, p.u), 0.5 * (c(p.u, p.v) + c(p.v, p.u)), 0.5 * (c(p.u, p.v) + c(p.v, p.u)),
-          c(p.v, p.v);
+      const double cuv = 0.5 * (c(p.u, p.v) + c(p.v, p.u)) * p.su * p.sv;
+      c2 << c(p.u, p.u), cuv, cuv, c(p.v, p.v);
       const Eigen::SelfAdjointEigenSolver<Mat2d> eig(c2);
       const Vec2d ev = eig.eigenvalues();
       if (!(ev(0) >= 0.0) || !(ev(1) > 0.0)) continue;
@@ -149,15 +157,15 @@ void DrawContent(std::FILE* f, const Panel& p, int clip_id, const Plot& plot,
       for (int k = 0; k < kEllipseSegments; ++k) {
         const double phi = 2.0 * kPi * k / kEllipseSegments;
         const Vec2d d = std::cos(phi) * a0 + std::sin(phi) * a1;
-        std::fprintf(f, "%.2f,%.2f ", p.X(q[p.u] + d.x()), p.Y(q[p.v] + d.y()));
+        std::fprintf(f, "%.2f,%.2f ", p.X(p.U(q) + d.x()), p.Y(p.V(q) + d.y()));
       }
       std::fprintf(f, "\"/>\n");
     }
     std::fprintf(f, "<g fill=\"%s\">\n", Escape(pts.color).c_str());
     for (const Vec3d& q : pts.positions) {
       if (q.allFinite()) {
-        std::fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", p.X(q[p.u]),
-                     p.Y(q[p.v]), pts.radius_px);
+        std::fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", p.X(p.U(q)),
+                     p.Y(p.V(q)), pts.radius_px);
       }
     }
     std::fprintf(f, "</g>\n");
@@ -196,10 +204,13 @@ Status WriteSvgPlot(const char* path, const Plot& plot, const PlotOptions& o, st
 
   Panel panels[2];
   for (int k = 0; k < 2; ++k) {
+    const bool* flip = k == 0 ? o.top_flip : o.side_flip;
     panels[k].u = axes[2 * k];
     panels[k].v = axes[2 * k + 1];
-    Extent(plot, panels[k].u, &panels[k].u0, &panels[k].u1);
-    Extent(plot, panels[k].v, &panels[k].v0, &panels[k].v1);
+    panels[k].su = flip[0] ? -1.0 : 1.0;
+    panels[k].sv = flip[1] ? -1.0 : 1.0;
+    Extent(plot, panels[k].u, panels[k].su, &panels[k].u0, &panels[k].u1);
+    Extent(plot, panels[k].v, panels[k].sv, &panels[k].v0, &panels[k].v1);
   }
   // One scale for both panels: the largest at which neither exceeds max_panel_px.
   double scale = INFINITY;

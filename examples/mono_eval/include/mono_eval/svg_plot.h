@@ -39,6 +39,10 @@ struct PlotOptions {
   std::string title;                 ///< first line at the top ("" = none)
   int top_axes[2] = {0, 1};          ///< world axes (0 x, 1 y, 2 z) of the top view: right, up
   int side_axes[2] = {0, 2};         ///< world axes of the side view: right, up
+  /// Draw -axis instead of +axis (e.g. a world in camera axes, y down: top view x, z and side
+  /// view z, -y).
+  bool top_flip[2] = {false, false};
+  bool side_flip[2] = {false, false};
   const char* top_name = "top view";    ///< panel titles
   const char* side_name = "side view";
   double max_panel_px = 440.0;       ///< largest panel width or height [px]
