@@ -19,15 +19,20 @@ Image<160, 120> g_board;
 Image<160, 120> g_tex;
 StaticVector<Corner, 200> g_corners;
 
-/// Brute force: Sobel at every pixel in double, block sums, closed-form lambda_min.
-double BruteForceMinEig(ConstGreyView im, int x, int y, int block) {
+/// Brute force: Sobel (or central differences) at every pixel in double, block sums,
+/// closed-form lambda_min.
+double BruteForceMinEig(ConstGreyView im, int x, int y, int block, bool central = false) {
   const int hb = block / 2;
   double a = 0, b = 0, c = 0;
   for (int v = y - hb; v <= y + hb; ++v) {
     for (int u = x - hb; u <= x + hb; ++u) {
       auto p = [&](int du, int dv) { return static_cast<double>(im.at(u + du, v + dv)); };
-      const double gx = (p(1, -1) - p(-1, -1)) + 2 * (p(1, 0) - p(-1, 0)) + (p(1, 1) - p(-1, 1));
-      const double gy = (p(-1, 1) - p(-1, -1)) + 2 * (p(0, 1) - p(0, -1)) + (p(1, 1) - p(1, -1));
+      double gx = (p(1, -1) - p(-1, -1)) + 2 * (p(1, 0) - p(-1, 0)) + (p(1, 1) - p(-1, 1));
+      double gy = (p(-1, 1) - p(-1, -1)) + 2 * (p(0, 1) - p(0, -1)) + (p(1, 1) - p(1, -1));
+      if (central) {
+        gx = p(1, 0) - p(-1, 0);
+        gy = p(0, 1) - p(0, -1);
+      }
       a += gx * gx;
       b += gx * gy;
       c += gy * gy;
@@ -40,29 +45,36 @@ double BruteForceMinEig(ConstGreyView im, int x, int y, int block) {
 
 TEST_CASE("ShiTomasi: response equals a brute-force eigenvalue computation (blocks 3, 5, 7)") {
   test::RenderNoise(g_img.view(), 11);
-  for (int block = 3; block <= 7; block += 2) {
-    {
-      rbslam::test::NoHeapScope guard;
-      REQUIRE(g_det.ComputeResponse(g_img.view(), block, 0, Span<float>(g_response, kW * kH)).ok());
-    }
-    const int margin = block / 2 + 1;
-    double worst = 0;
-    int nonzero_outside = 0;
-    for (int y = 0; y < kH; ++y) {
-      for (int x = 0; x < kW; ++x) {
-        const bool inside = x >= margin && y >= margin && x < kW - margin && y < kH - margin;
-        if (!inside) {
-          nonzero_outside += g_response[y * kW + x] != 0.0f;
-          continue;
-        }
-        const double ref = BruteForceMinEig(g_img.view(), x, y, block);
-        const double err = std::fabs(static_cast<double>(g_response[y * kW + x]) - ref) / (1.0 + std::fabs(ref));
-        if (err > worst) worst = err;
+  for (int central = 0; central <= 1; ++central) {
+    for (int block = 3; block <= 7; block += 2) {
+      {
+        rbslam::test::NoHeapScope guard;
+        REQUIRE(g_det.ComputeResponse(g_img.view(), block, 0, Span<float>(g_response, kW * kH),
+                                      central ? CornerGradient::kCentral : CornerGradient::kSobel)
+                    .ok());
       }
+      const int margin = block / 2 + 1;
+      double worst = 0;
+      int nonzero_outside = 0, positive = 0;
+      for (int y = 0; y < kH; ++y) {
+        for (int x = 0; x < kW; ++x) {
+          const bool inside = x >= margin && y >= margin && x < kW - margin && y < kH - margin;
+          if (!inside) {
+            nonzero_outside += g_response[y * kW + x] != 0.0f;
+            continue;
+          }
+          const double ref = BruteForceMinEig(g_img.view(), x, y, block, central != 0);
+          positive += ref > 0;
+          const double err =
+              std::fabs(static_cast<double>(g_response[y * kW + x]) - ref) / (1.0 + std::fabs(ref));
+          if (err > worst) worst = err;
+        }
+      }
+      INFO("block " << block << " central " << central);
+      CHECK(worst < 1e-4);
+      CHECK(nonzero_outside == 0);
+      CHECK(positive > (kW - 2 * margin) * (kH - 2 * margin) / 2);  // noise: responses everywhere
     }
-    INFO("block " << block);
-    CHECK(worst < 1e-4);
-    CHECK(nonzero_outside == 0);
   }
 }
 
@@ -105,6 +117,26 @@ TEST_CASE("ShiTomasi: checkerboard corners are found at the square intersections
   // Sorted best first.
   for (std::size_t i = 1; i < g_corners.size(); ++i) {
     CHECK(g_corners[i - 1].response >= g_corners[i].response);
+  }
+}
+
+TEST_CASE("ShiTomasi: checkerboard corners with central differences") {
+  test::RenderCheckerboard(g_board.view(), 16);
+  ShiTomasiParams p;
+  p.gradient = CornerGradient::kCentral;
+  p.max_corners = 100;
+  p.min_distance = 5.0f;
+  p.quality_level = 0.1f;
+  {
+    rbslam::test::NoHeapScope guard;
+    REQUIRE(g_det.Detect(g_board.view(), p, g_corners).ok());
+  }
+  CHECK(g_corners.size() == 63u);
+  for (const Corner& c : g_corners) {
+    const float ex = 16.0f * std::round((c.x + 0.5f) / 16.0f) - 0.5f;
+    const float ey = 16.0f * std::round((c.y + 0.5f) / 16.0f) - 0.5f;
+    CHECK(std::fabs(c.x - ex) <= 1.0f);
+    CHECK(std::fabs(c.y - ey) <= 1.0f);
   }
 }
 
@@ -260,6 +292,9 @@ TEST_CASE("ShiTomasi: bad input gives a Status and leaves the output unchanged")
   q.grid_cols = 64;
   q.grid_rows = 64;
   q.max_per_cell = 1;  // 4096 cells > kMaxBuckets
+  CHECK(bad(q) == Status::InvalidArgument());
+  q = p;
+  q.gradient = static_cast<CornerGradient>(7);
   CHECK(bad(q) == Status::InvalidArgument());
   CHECK(g_det.Detect(ConstGreyView(), p, g_corners) == Status::InvalidArgument());
   CHECK(g_det.Detect(wide.view(), p, g_corners) == Status::OutOfRange());

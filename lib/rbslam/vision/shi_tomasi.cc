@@ -50,6 +50,18 @@ void SobelProducts(const std::uint8_t* __restrict a, const std::uint8_t* __restr
   }
 }
 
+void CentralProducts(const std::uint8_t* __restrict a, const std::uint8_t* __restrict m,
+                     const std::uint8_t* __restrict b, std::int32_t* __restrict pxx,
+                     std::int32_t* __restrict pxy, std::int32_t* __restrict pyy, std::int32_t w) {
+  for (std::int32_t x = 1; x < w - 1; ++x) {
+    const std::int32_t gx = m[x + 1] - m[x - 1];
+    const std::int32_t gy = b[x] - a[x];
+    pxx[x] = gx * gx;
+    pxy[x] = gx * gy;
+    pyy[x] = gy * gy;
+  }
+}
+
 void CopyRow(const std::int32_t* __restrict src, std::int32_t* __restrict dst, std::int32_t n) {
   for (std::int32_t x = 0; x < n; ++x) dst[x] = src[x];
 }
@@ -89,6 +101,9 @@ Status ShiTomasiParams::Validate() const {
   if (block_size < 3 || block_size > kMaxBlockSize || block_size % 2 == 0) {
     return Status::InvalidArgument();
   }
+  if (gradient != CornerGradient::kSobel && gradient != CornerGradient::kCentral) {
+    return Status::InvalidArgument();
+  }
   if (!(quality_level > 0.0f && quality_level <= 1.0f)) return Status::InvalidArgument();
   const float max_side = static_cast<float>(kMaxImageSide);
   if (!(min_distance >= 0.0f && min_distance <= max_side)) return Status::InvalidArgument();
@@ -108,7 +123,8 @@ Status ShiTomasiParams::Validate() const {
 
 template <typename Sink>
 void IShiTomasiDetector::ForEachResponseRow(ConstGreyView image, std::int32_t block_size,
-                                            std::int32_t margin, Sink&& sink) {
+                                            CornerGradient gradient, std::int32_t margin,
+                                            Sink&& sink) {
   const std::int32_t w = image.width();
   const std::int32_t h = image.height();
   const std::int32_t hb = block_size / 2;
@@ -119,7 +135,11 @@ void IShiTomasiDetector::ForEachResponseRow(ConstGreyView image, std::int32_t bl
   std::int32_t* pyy = products_ + 2 * stride;
   float* row_out = response_rows_;  // the sink copies what it keeps
   for (std::int32_t gy = 1; gy <= h - 2; ++gy) {
-    SobelProducts(image.row(gy - 1), image.row(gy), image.row(gy + 1), pxx, pxy, pyy, w);
+    if (gradient == CornerGradient::kSobel) {
+      SobelProducts(image.row(gy - 1), image.row(gy), image.row(gy + 1), pxx, pxy, pyy, w);
+    } else {
+      CentralProducts(image.row(gy - 1), image.row(gy), image.row(gy + 1), pxx, pxy, pyy, w);
+    }
     // Horizontal box sums centred on x in [r, w - r), stored in ring slot (gy - 1) % block.
     const std::size_t slot = static_cast<std::size_t>((gy - 1) % block_size);
     std::int32_t* hxx = hsum_ring_ + slot * 3 * stride;
@@ -179,10 +199,12 @@ void IShiTomasiDetector::PushCandidate(const Candidate& c) {
 }
 
 Status IShiTomasiDetector::ComputeResponse(ConstGreyView image, std::int32_t block_size,
-                                           std::int32_t border, Span<float> response) {
+                                           std::int32_t border, Span<float> response,
+                                           CornerGradient gradient) {
   ShiTomasiParams p;
   p.block_size = block_size;
   p.border = border;
+  p.gradient = gradient;
   RBSLAM_TRY(p.Validate());
   if (image.empty() || image.data() == nullptr) return Status::InvalidArgument();
   if (image.width() > max_width_) return Status::OutOfRange();
@@ -192,7 +214,7 @@ Status IShiTomasiDetector::ComputeResponse(ConstGreyView image, std::int32_t blo
   }
   for (float& v : response) v = 0.0f;
   const std::int32_t margin = block_size / 2 + 1 + border;
-  ForEachResponseRow(image, block_size, margin, [&](std::int32_t y, const float* row) {
+  ForEachResponseRow(image, block_size, gradient, margin, [&](std::int32_t y, const float* row) {
     std::memcpy(response.data() + static_cast<std::size_t>(y) * w, row, w * sizeof(float));
   });
   return Status::Ok();
@@ -241,7 +263,8 @@ Status IShiTomasiDetector::Detect(ConstGreyView image, const ShiTomasiParams& pa
       PushCandidate(Candidate{v, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)});
     }
   };
-  ForEachResponseRow(image, params.block_size, margin, [&](std::int32_t y, const float* row) {
+  ForEachResponseRow(image, params.block_size, params.gradient, margin,
+                     [&](std::int32_t y, const float* row) {
     if (rows_seen == 0) {
       std::memcpy(mid, row, static_cast<std::size_t>(w) * sizeof(float));
       mid_y = y;

@@ -2,8 +2,9 @@
 // corner when the smaller eigenvalue of the structure tensor (their Eq. 7's Z matrix)
 //   Z = sum_{block} [gx^2  gx gy; gx gy  gy^2],   lambda_min = (a + c)/2 - sqrt(((a - c)/2)^2 + b^2)
 // over a block_size x block_size block is large. gx, gy: 3x3 Sobel ([1 2 1]^T [-1 0 1], raw
-// integer sums, i.e. 8 x the grey-level gradient per pixel), so the response is in raw Sobel
-// units squared (quality_level is relative, so the unit cancels).
+// integer sums, i.e. 8 x the grey-level gradient per pixel; the default, as OpenCV) or central
+// differences ([-1 0 1], 2 x), so the response is in raw gradient units squared
+// (quality_level is relative, so the unit cancels).
 // Detection (as OpenCV goodFeaturesToTrack, plus bucketing and exclusion):
 //   1. response at every pixel whose block and Sobel stencil fit inside the image (margin
 //      block_size / 2 + 1 px, plus `border`), computed in one pass over the rows with a ring of
@@ -42,12 +43,19 @@ struct Corner {
   float response = 0.0f;  ///< lambda_min of the Sobel structure tensor [(raw Sobel)^2]
 };
 
+/// Image gradient used by the structure tensor.
+enum class CornerGradient : std::uint8_t {
+  kSobel = 0,  ///< 3x3 Sobel [1 2 1]^T [-1 0 1] (8 x the grey-level gradient; OpenCV's)
+  kCentral,    ///< central difference [-1 0 1] (2 x the grey-level gradient), no smoothing
+};
+
 struct ShiTomasiParams {
   static constexpr std::int32_t kMaxBlockSize = 7;   ///< largest block_size [px]
   static constexpr std::int32_t kMaxGridSide = 64;   ///< largest grid_cols / grid_rows [-]
   static constexpr std::int32_t kMaxBuckets = 1024;  ///< largest grid_cols x grid_rows [-]
 
   std::int32_t block_size = 3;      ///< structure-tensor block, odd in [3, 7] [px]
+  CornerGradient gradient = CornerGradient::kSobel;  ///< gx, gy operator
   float quality_level = 0.01f;      ///< keep responses >= this x the best, (0, 1] [-]
   float min_distance = 10.0f;       ///< between accepted corners, [0, kMaxImageSide] [px]
   std::int32_t max_corners = 150;   ///< at most this many corners, >= 1 [-]
@@ -80,7 +88,8 @@ class IShiTomasiDetector {
   /// (0 outside the valid area). For tests and visualisation. Same errors as Detect, and
   /// InvalidArgument when response.size() != width x height.
   Status ComputeResponse(ConstGreyView image, std::int32_t block_size, std::int32_t border,
-                         Span<float> response);
+                         Span<float> response,
+                         CornerGradient gradient = CornerGradient::kSobel);
 
   /// Candidates dropped at step 3 by the last Detect because kMaxCandidates was full [-].
   [[nodiscard]] std::size_t dropped_candidates() const { return dropped_; }
@@ -104,8 +113,8 @@ class IShiTomasiDetector {
 
  private:
   template <typename Sink>
-  void ForEachResponseRow(ConstGreyView image, std::int32_t block_size, std::int32_t margin,
-                          Sink&& sink);
+  void ForEachResponseRow(ConstGreyView image, std::int32_t block_size, CornerGradient gradient,
+                          std::int32_t margin, Sink&& sink);
   void PushCandidate(const Candidate& c);
 
   std::int32_t max_width_;         ///< widest image [px]
