@@ -88,6 +88,29 @@ TEST_CASE("ATE orientation spread by hand: yaw errors +a, -a, +a, -a and a roll 
   CHECK(s.rotation_rmse_rad ==
         doctest::Approx(So3<double>::FromRollPitchYaw(0.02, 0.0, a).Log().norm()));
   CHECK(ComputeAte({}, {}, &s) == Status::InvalidArgument());
+}
+
+TEST_CASE("ATE orientation spread in world axes: a heading error of a camera looking sideways") {
+  // Level cameras (y = world down) looking along +y; the estimate turned about the world
+  // vertical by +-a: in world axes that is yaw, in the camera's axes a turn about its y axis.
+  std::vector<Se3d> gt, est;
+  Mat3d world_R_camera;
+  world_R_camera << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // x = x, y_cam = -z, z_cam = +y
+  const So3<double> R = So3<double>::FromMatrix(world_R_camera);
+  const double a = 0.03;
+  for (int i = 0; i < 6; ++i) {
+    gt.push_back(Se3d(R, Vec3d(i, 0, 0)));
+    est.push_back(Se3d(So3<double>::FromRollPitchYaw(0.0, 0.0, i % 2 == 0 ? a : -a) * R,
+                       Vec3d(i, 0, 0)));
+  }
+  AteStats s;
+  REQUIRE(ComputeAte(gt, est, &s).ok());
+  CHECK(s.rpy_world_sigma_rad.z() == doctest::Approx(a));
+  CHECK(s.rpy_world_sigma_rad.x() == doctest::Approx(0.0));
+  CHECK(s.rpy_world_sigma_rad.y() == doctest::Approx(0.0));
+  CHECK(s.rpy_sigma_rad.y() == doctest::Approx(a));  // body: about the camera's y axis
+  CHECK(s.rpy_sigma_rad.z() == doctest::Approx(0.0));
+  CHECK(s.rpy_sigma_rad.x() == doctest::Approx(0.0));
   CHECK(ComputeAte(gt, {}, &s) == Status::InvalidArgument());
 }
 

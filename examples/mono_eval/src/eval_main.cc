@@ -274,12 +274,17 @@ void Print(const Args& a, const EvalResult& r) {
               100 * e.position_sigma_m.z(), 100 * e.position_mean_m.x(),
               100 * e.position_mean_m.y(), 100 * e.position_mean_m.z(),
               100 * e.position_rms_m.x(), 100 * e.position_rms_m.y(), 100 * e.position_rms_m.z());
-  std::printf("orientation error [deg]: sigma roll %.4f  pitch %.4f  yaw %.4f   (mean %.4f %.4f "
+  std::printf("orientation error, body axes [deg]: sigma roll %.4f  pitch %.4f  yaw %.4f   (mean %.4f %.4f "
               "%.4f, rotation rmse %.4f)\n",
               kRadToDeg * e.rpy_sigma_rad.x(), kRadToDeg * e.rpy_sigma_rad.y(),
               kRadToDeg * e.rpy_sigma_rad.z(), kRadToDeg * e.rpy_mean_rad.x(),
               kRadToDeg * e.rpy_mean_rad.y(), kRadToDeg * e.rpy_mean_rad.z(),
               kRadToDeg * e.rotation_rmse_rad);
+  std::printf("orientation error, world axes [deg]: sigma roll %.4f  pitch %.4f  yaw %.4f   "
+              "(mean %.4f %.4f %.4f)\n",
+              kRadToDeg * e.rpy_world_sigma_rad.x(), kRadToDeg * e.rpy_world_sigma_rad.y(),
+              kRadToDeg * e.rpy_world_sigma_rad.z(), kRadToDeg * e.rpy_world_mean_rad.x(),
+              kRadToDeg * e.rpy_world_mean_rad.y(), kRadToDeg * e.rpy_world_mean_rad.z());
   const RpeStats& p = r.rpe;
   const char* unit = a.options.rpe.unit == DeltaUnit::kFrames ? "frames" : "s";
   if (p.count == 0) {

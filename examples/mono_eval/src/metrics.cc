@@ -25,7 +25,7 @@ Status ComputeAte(const std::vector<Se3d>& gt, const std::vector<Se3d>& est, Ate
   AteStats a;
   a.count = n;
   std::vector<double> norms(n);
-  std::vector<Vec3d> e(n), rpy(n);
+  std::vector<Vec3d> e(n), rpy(n), rpy_world(n);
   double sum2 = 0.0, rot2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     e[i] = est[i].translation() - gt[i].translation();
@@ -38,18 +38,23 @@ Status ComputeAte(const std::vector<Se3d>& gt, const std::vector<Se3d>& est, Ate
     const So3<double> d = gt[i].rotation().Inverse() * est[i].rotation();
     rpy[i] = d.ToRollPitchYaw();
     a.rpy_mean_rad += rpy[i] * inv_n;
+    rpy_world[i] = (est[i].rotation() * gt[i].rotation().Inverse()).ToRollPitchYaw();
+    a.rpy_world_mean_rad += rpy_world[i] * inv_n;
     rot2 += d.Log().squaredNorm();
     if (i > 0) a.path_length_m += (gt[i].translation() - gt[i - 1].translation()).norm();
   }
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3d de = e[i] - a.position_mean_m;
     const Vec3d dr = rpy[i] - a.rpy_mean_rad;
+    const Vec3d dw = rpy_world[i] - a.rpy_world_mean_rad;
     a.position_sigma_m += de.cwiseProduct(de) * inv_n;
     a.rpy_sigma_rad += dr.cwiseProduct(dr) * inv_n;
+    a.rpy_world_sigma_rad += dw.cwiseProduct(dw) * inv_n;
   }
   a.position_sigma_m = a.position_sigma_m.cwiseSqrt();
   a.position_rms_m = a.position_rms_m.cwiseSqrt();
   a.rpy_sigma_rad = a.rpy_sigma_rad.cwiseSqrt();
+  a.rpy_world_sigma_rad = a.rpy_world_sigma_rad.cwiseSqrt();
   a.rmse_m = std::sqrt(sum2 * inv_n);
   a.median_m = Median(norms);
   a.rotation_rmse_rad = std::sqrt(rot2 * inv_n);

@@ -16,6 +16,10 @@
 //                       about the body x axis, pitch about y, yaw about z; for a camera body
 //                       x right, y down, z forward). sigma_roll = the std. dev. of roll_i about
 //                       its mean, etc.; rotation RMSE = sqrt((1/n) sum |Log dR_i|^2) [rad]
+//  * the same in world axes: dW_i = R_P'i R_Qi^T (the error rotation applied in the world
+//                       frame, so for a world with z up its yaw is the heading error); roll,
+//                       pitch, yaw of dW_i about the world x, y, z, their means and sigmas.
+//                       |Log dW_i| = |Log dR_i|: only the axes differ.
 //  * RPE                for pairs (i, j = i + delta): E_i = (Q_i^-1 Q_j)^-1 (P'_i^-1 P'_j);
 //                       translational RMSE = sqrt((1/m) sum |trans(E_i)|^2) over m pairs, also
 //                       mean/median/max; rotational: the angle |Log rot(E_i)|, mean and RMSE.
@@ -49,6 +53,8 @@ struct AteStats {
   Vec3d rpy_mean_rad = Vec3d::Zero();      ///< mean roll, pitch, yaw of dR_i [rad]
   Vec3d rpy_sigma_rad = Vec3d::Zero();     ///< sigma_roll, sigma_pitch, sigma_yaw [rad]
   double rotation_rmse_rad = 0.0;          ///< sqrt(mean |Log dR_i|^2) [rad]
+  Vec3d rpy_world_mean_rad = Vec3d::Zero();   ///< mean roll, pitch, yaw of dW_i [rad]
+  Vec3d rpy_world_sigma_rad = Vec3d::Zero();  ///< their sigmas [rad]
 };
 
 enum class DeltaUnit : std::uint8_t { kFrames, kSeconds };
