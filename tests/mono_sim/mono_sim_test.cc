@@ -93,6 +93,12 @@ TEST_CASE("Camera paths: circle looks at the centre, line looks sideways; docume
     const std::size_t next = (k + 1) % c.frames.size();  // the loop closes
     const Se3d rel = T.Inverse() * c.frames[next].world_T_camera;
     CHECK(rel.rotation().Log().norm() == doctest::Approx(5.0 * kPi / 180.0));
+    // In the camera's roll-pitch-yaw (what the pose search's grid spans) the turn is 5 deg of
+    // pitch (about the camera y axis = world down), inside the +-10 deg region.
+    const Vec3d rpy = rel.rotation().ToRollPitchYaw() * (180.0 / kPi);
+    CHECK(std::fabs(rpy.x()) < 1e-9);
+    CHECK(std::fabs(rpy.y()) == doctest::Approx(5.0));
+    CHECK(std::fabs(rpy.z()) < 1e-9);
     CHECK(rel.translation().norm() == doctest::Approx(2.0 * 7.0 * std::sin(2.5 * kPi / 180.0)));
   }
   const Scene l = Make(SceneConfig::Line());
