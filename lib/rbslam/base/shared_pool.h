@@ -7,7 +7,7 @@
 //   * Clone() copies an item (for a table that is about to write into a shared one); Writable()
 //     does the copy-on-write step: the item itself when unshared, else a clone that replaces
 //     the caller's reference.
-// Items are plain bytes to the pool (trivially copyable T: zero-fill and memcpy are exact).
+// Items are plain bytes to the pool (plain data: zero-fill and memcpy copy it exactly).
 // Ids are 16 bits (at most 65,535 items); exhaustion is Status::ResourceExhausted, never an
 // assertion. SharedPoolBase is size-erased (pointers into the storage of SharedPool<T, N> or a
 // derived pool), so the algorithms exist once for every item type and capacity.
@@ -78,7 +78,9 @@ class SharedPoolBase {
 /// Typed view of a shared pool of T (storage elsewhere, e.g. SharedPool<T, N>).
 template <typename T>
 class SharedPoolOf : public SharedPoolBase {
-  static_assert(std::is_trivially_copyable<T>::value, "SharedPool items are copied as bytes");
+  // Items are zero-filled and copied as bytes: plain data (fixed-size Eigen members are fine:
+  // their copy constructors copy the coefficients and nothing else).
+  static_assert(std::is_trivially_destructible<T>::value, "SharedPool items are plain data");
 
  public:
   [[nodiscard]] const T& get(std::uint16_t id) const {
