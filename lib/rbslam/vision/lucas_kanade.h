@@ -15,10 +15,11 @@
 //     [Ix Iy], step eta = -G^-1 b, v += eta; stop when |eta| <= epsilon [px] or when the step
 //     undoes the previous one (|eta + eta_prev| < 0.01 px per axis: v -= eta / 2, OpenCV).
 //   - guess for the next level g^{L-1} = 2 (g^L + d^L) (Eq. 7).
-// The window may reach out of the image by up to its size (samples clamped to the border,
-// OpenCV allows the same with its replicated border); a point whose window leaves that range
-// or whose result is outside the image is kLostOutOfImage. Error: mean |J - I| over the window
-// at the final position [grey levels] (OpenCV's err with OPTFLOW_LK_GET_MIN_EIGENVALS unset).
+// The window may reach out of the image by up to its size (samples clamped to the border;
+// OpenCV accepts the same range and reads its padded pyramid border); a point whose window
+// leaves that range or whose result is outside the image is kLostOutOfImage.
+// Error: mean |J - I| over the window at the final position [grey levels] (OpenCV's err with
+// OPTFLOW_LK_GET_MIN_EIGENVALS unset).
 // Forward-backward check (Kalal et al. 2010): track the result back from J to I (starting at
 // the forward result, no guess); lost (kLostForwardBackward) when it lands more than
 // forward_backward_threshold px from the start.

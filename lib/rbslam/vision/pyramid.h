@@ -98,7 +98,7 @@ class Pyramid final : public IPyramid {
 
  private:
   std::uint8_t storage_[kStorageBytes];  ///< all levels, level 0 first
-  std::uint16_t row_buffer_[static_cast<std::size_t>(kW)];         ///< vertical 5-tap sums of one row
+  std::uint16_t row_buffer_[static_cast<std::size_t>(kW)];  ///< vertical 5-tap sums, one row
 };
 
 static_assert(PyramidStorageBytes(320, 240, 3) == 76800 + 19200 + 4800, "320x240x3 levels");

@@ -298,8 +298,11 @@ Status IShiTomasiDetector::Detect(ConstGreyView image, const ShiTomasiParams& pa
   const std::int32_t gc = grid ? params.grid_cols : 1;
   const std::int32_t gr = grid ? params.grid_rows : 1;
   auto bucket_of = [&](float fx, float fy) -> std::size_t {
-    std::int32_t bx = static_cast<std::int32_t>(fx * static_cast<float>(gc) / static_cast<float>(w));
-    std::int32_t by = static_cast<std::int32_t>(fy * static_cast<float>(gr) / static_cast<float>(h));
+    // fx in [0, w), fy in [0, h): the products stay below gc, gr (no overflow in the cast).
+    std::int32_t bx =
+        static_cast<std::int32_t>(fx * static_cast<float>(gc) / static_cast<float>(w));
+    std::int32_t by =
+        static_cast<std::int32_t>(fy * static_cast<float>(gr) / static_cast<float>(h));
     bx = bx < 0 ? 0 : (bx >= gc ? gc - 1 : bx);
     by = by < 0 ? 0 : (by >= gr ? gr - 1 : by);
     return static_cast<std::size_t>(by * gc + bx);

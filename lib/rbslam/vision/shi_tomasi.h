@@ -1,6 +1,7 @@
 // Shi-Tomasi corners (Shi & Tomasi, "Good features to track", CVPR 1994, Sec. 4): a pixel is a
 // corner when the smaller eigenvalue of the structure tensor (their Eq. 7's Z matrix)
-//   Z = sum_{block} [gx^2  gx gy; gx gy  gy^2],   lambda_min = (a + c)/2 - sqrt(((a - c)/2)^2 + b^2)
+//   Z = sum_{block} [gx^2  gx gy; gx gy  gy^2] = [a b; b c],
+//   lambda_min = (a + c)/2 - sqrt(((a - c)/2)^2 + b^2)
 // over a block_size x block_size block is large. gx, gy: 3x3 Sobel ([1 2 1]^T [-1 0 1], raw
 // integer sums, i.e. 8 x the grey-level gradient per pixel; the default, as OpenCV) or central
 // differences ([-1 0 1], 2 x), so the response is in raw gradient units squared
