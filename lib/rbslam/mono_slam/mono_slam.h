@@ -113,7 +113,7 @@ struct LandmarkPoint {
   LandmarkState state = LandmarkState::kTriangulated;  ///< kTriangulated or kInverseDepth [-]
 };
 
-/// What the last AddFrame did. Size: ≤ 96 bytes.
+/// What the last AddFrame did. Size: ≤ 128 bytes.
 struct MonoSlamTelemetry {
   bool keyframe = false;            ///< the last frame was processed as a key frame [-]
   bool initialised = false;         ///< a map exists [-]
@@ -135,6 +135,11 @@ struct MonoSlamTelemetry {
   std::uint32_t trajectory_gaps = 0;  ///< key frames not recorded: trajectory pool full [-]
   std::uint32_t failures = 0;         ///< consecutive failed key frames [-]
   std::uint32_t rotations_scored = 0;  ///< by the last search [-]
+  /// Time of each part of the last key frame, when a clock is set (SetClock) [ns]:
+  std::uint64_t time_search_ns = 0;     ///< the pose search
+  std::uint64_t time_propose_ns = 0;    ///< N·H candidates: scale, draw, Eq. 7 / evidence
+  std::uint64_t time_resample_ns = 0;   ///< resampling and the table copies
+  std::uint64_t time_landmarks_ns = 0;  ///< landmark update of every particle
 };
 
 /// One particle.
@@ -219,6 +224,9 @@ class MonoSlamCore {
                                                  Span<const mono::MotionHypothesis> hypotheses);
   /// Starts a new map segment at the next frame (after a loss, or on request).
   void Reinitialize();
+  /// A monotonic clock [ns] (e.g. a cycle counter scaled on a board) for the per-part times in
+  /// the telemetry; nullptr (default) turns the timing off.
+  void SetClock(std::uint64_t (*clock_ns)()) { clock_ns_ = clock_ns; }
 
   [[nodiscard]] bool initialized() const { return initialized_; }
   [[nodiscard]] bool has_map() const { return has_map_; }
@@ -289,9 +297,11 @@ class MonoSlamCore {
   bool UsableForScale(const Landmark& lm, const Se3f& world_T_camera) const;
   void RecordTrajectory(MonoParticle* p, double timestamp_s);
   void FinishTelemetry();
+  std::uint64_t Now() const { return clock_ns_ != nullptr ? clock_ns_() : 0u; }
 
   MonoSlamStorage storage_;
   PoseSearchRunner* search_;
+  std::uint64_t (*clock_ns_)() = nullptr;
   MonoSlamParams params_;
   PinholeCamera<float> camera_;
   ObservationNoise noise_;

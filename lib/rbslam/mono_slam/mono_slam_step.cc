@@ -13,6 +13,7 @@
 namespace rbslam::mono_slam {
 
 Status MonoSlamCore::Step(double timestamp_s, Span<const mono::MotionHypothesis> external) {
+  const std::uint64_t t0 = Now();
   if (external.empty()) {
     RBSLAM_TRY(RunSearch(false));
   } else {
@@ -26,13 +27,21 @@ Status MonoSlamCore::Step(double timestamp_s, Span<const mono::MotionHypothesis>
     }
   }
   hypothesis_count_ = static_cast<std::int32_t>(storage_.hypotheses->size());
+  const std::uint64_t t1 = Now();
   ProposeCandidates(hypothesis_count_);
+  const std::uint64_t t2 = Now();
   RBSLAM_TRY(ResampleCandidates());
   ++keyframe_index_;
   for (int i = 0; i < particle_count_; ++i) {
     RecordTrajectory(&storage_.particles[static_cast<std::size_t>(i)], timestamp_s);
-    UpdateLandmarks(i);
   }
+  const std::uint64_t t3 = Now();
+  for (int i = 0; i < particle_count_; ++i) UpdateLandmarks(i);
+  const std::uint64_t t4 = Now();
+  telemetry_.time_search_ns = t1 - t0;
+  telemetry_.time_propose_ns = t2 - t1;
+  telemetry_.time_resample_ns = t3 - t2;
+  telemetry_.time_landmarks_ns = t4 - t3;
   telemetry_.hypotheses = hypothesis_count_;
   telemetry_.candidates = candidate_count_;
   return Status::Ok();
