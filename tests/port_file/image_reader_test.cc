@@ -2,6 +2,7 @@
 // at run time into the temp dir, corrupted copies made from them).
 #include <doctest/doctest.h>
 #include <png.h>
+#include <zlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -303,4 +304,96 @@ TEST_CASE("ReadImageGrey: files by magic bytes (not name), errors with the path"
   CHECK(std::string(e.file) == png);
   CHECK(ReadImageGrey(png.c_str(), Storage(storage), &out, &e, 0) == Status::InvalidArgument());
   for (const std::string& p : {png, pgm, jpg, text, empty}) ::unlink(p.c_str());
+}
+
+namespace {
+/// A PNG signature + IHDR chunk (valid CRC) for a width x height 8-bit RGB image, no data.
+Bytes PngHeaderOnly(std::uint32_t width, std::uint32_t height) {
+  Bytes b = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+  for (std::uint32_t v : {width, height}) {
+    for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<std::uint8_t>(v >> s));
+  }
+  b.insert(b.end(), {8, 2, 0, 0, 0});  // 8-bit, RGB, deflate, adaptive filter, no interlace
+  const uLong crc = crc32(0L, b.data() + 12, 17);
+  for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<std::uint8_t>(crc >> s));
+  // An empty IDAT, so png_read_info() stops there (the pixel data are missing).
+  const Bytes idat = {0, 0, 0, 0, 'I', 'D', 'A', 'T'};
+  b.insert(b.end(), idat.begin(), idat.end());
+  const uLong idat_crc = crc32(0L, idat.data() + 4, 4);
+  for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<std::uint8_t>(idat_crc >> s));
+  return b;
+}
+}  // namespace
+
+TEST_CASE("Hostile headers: huge sizes are refused before any pixel buffer is allocated") {
+  Bytes storage(64);
+  GreyView out;
+  ReadError e;
+  // Over kMaxImageSide: libpng's user limit (set to kMaxImageSide) refuses it.
+  CHECK(DecodePngGrey(View(PngHeaderOnly(40000, 10)), Storage(storage), &out, &e) ==
+        Status::DataLoss());
+  INFO(e.reason);
+  CHECK(std::strstr(e.reason, "IHDR") != nullptr);  // libpng: "Invalid IHDR data"
+  // Within the limits but larger than the storage: OutOfRange from the header alone.
+  CHECK(DecodePngGrey(View(PngHeaderOnly(20000, 20000)), Storage(storage), &out, &e) ==
+        Status::OutOfRange());
+  ImageSize size;
+  const std::string path = TempPath("huge_header.png");
+  WriteBytes(path, PngHeaderOnly(20000, 20000));
+  INFO(e.reason);
+  REQUIRE(ReadImageSize(path.c_str(), &size, &e).ok());
+  CHECK(size.width == 20000);
+  ::unlink(path.c_str());
+  // The same for PNM and a JPEG whose SOF0 claims 60000 x 60000.
+  CHECK(DecodePnmGrey(View(Text("P5 30000 30000 255\n")), Storage(storage), &out, &e) ==
+        Status::OutOfRange());
+  Bytes jpeg = EncodeJpeg(Pattern(8, 8, 1), 8, 8, 1, 90);
+  for (std::size_t i = 2; i + 8 < jpeg.size(); ++i) {
+    if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xC0) {  // SOF0: FF C0 len(2) precision(1) H(2) W(2)
+      jpeg[i + 5] = 0xEA;
+      jpeg[i + 6] = 0x60;
+      jpeg[i + 7] = 0xEA;
+      jpeg[i + 8] = 0x60;
+      break;
+    }
+  }
+  CHECK(DecodeJpegGrey(View(jpeg), Storage(storage), &out, &e) == Status::OutOfRange());
+}
+
+TEST_CASE("Random corruption of PNM, PNG and JPEG data never crashes (seeded byte flips)") {
+  const int w = 24, h = 16;
+  const Bytes rgb = Pattern(w, h, 3, 9);
+  const Bytes files[] = {EncodePnm(rgb, w, h, 3), EncodePng(rgb, w, h, PNG_COLOR_TYPE_RGB, 8),
+                         EncodePng(rgb, w, h, PNG_COLOR_TYPE_RGB, 8, true),
+                         EncodeJpeg(rgb, w, h, 3, 80), EncodeJpeg(rgb, w, h, 3, 80, true)};
+  Bytes storage(w * h);
+  GreyView out;
+  ReadError e;
+  std::uint32_t state = 12345;
+  auto next = [&state]() {
+    state = state * 1664525U + 1013904223U;
+    return state >> 8;
+  };
+  int ok = 0, data_loss = 0, other = 0;
+  for (const Bytes& file : files) {
+    for (int trial = 0; trial < 300; ++trial) {
+      Bytes bad = file;
+      const int flips = 1 + static_cast<int>(next() % 4);
+      for (int k = 0; k < flips; ++k) {
+        const std::size_t at = 2 + next() % (bad.size() - 2);  // keep the magic bytes
+        bad[at] = static_cast<std::uint8_t>(next());
+      }
+      const Status s = DecodeImageGrey(View(bad), Storage(storage), &out, &e);
+      if (s.ok()) {
+        ++ok;
+      } else if (s == Status::DataLoss()) {
+        ++data_loss;
+      } else {
+        ++other;  // e.g. OutOfRange when a size field was hit
+        CHECK((s == Status::OutOfRange()));
+      }
+    }
+  }
+  MESSAGE("random corruption: ", ok, " decoded, ", data_loss, " DataLoss, ", other, " other");
+  CHECK(data_loss > 300);
 }
