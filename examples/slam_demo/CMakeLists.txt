@@ -2,13 +2,14 @@
 if(RBSLAM_BARE_METAL)
   return()
 endif()
-add_executable(rbslam_slam_demo main.cc)
+add_executable(rbslam_slam_demo main.cc mono_demo.cc)
 target_include_directories(rbslam_slam_demo PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # mono/synthetic_scene.h
-target_link_libraries(rbslam_slam_demo PRIVATE rbslam::mono rbslam::grid rbslam_grid_sim)
+target_link_libraries(rbslam_slam_demo PRIVATE rbslam::mono rbslam::grid rbslam::mono_slam rbslam_grid_sim
+  rbslam_mono_sim rbslam_mono_eval)
 rbslam_relaxed(rbslam_slam_demo)
 if(RBSLAM_BUILD_TESTS)
   # The demo runs (short route) and every proposal reports its offsets at X.
-  add_test(NAME slam_demo COMMAND rbslam_slam_demo --loops 0)
+  add_test(NAME slam_demo COMMAND rbslam_slam_demo --loops 0 --svg ${CMAKE_CURRENT_BINARY_DIR}/mono_demo.svg)
   set_tests_properties(slam_demo PROPERTIES
-    PASS_REGULAR_EXPRESSION "coarse-to-fine: OK.*OP .*offset.*SMP .*offset.*LP .*offset")
+    PASS_REGULAR_EXPRESSION "coarse-to-fine: OK.*OP .*offset.*SMP .*offset.*LP .*offset.*ATE RMSE.*map: ")
 endif()

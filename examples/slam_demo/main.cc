@@ -3,7 +3,10 @@
 //    RANSAC with the 8-point algorithm.
 // 2. The grid RBPF of Grzonka et al. in their two-box world with the odometry, scan-matching and
 //    look-ahead proposals: how far each one's estimate at checkpoint X drifts between visits.
-// Usage: rbslam_slam_demo [--seed S] [--loops N]
+// 3. Tomono's monocular RBPF SLAM on the simulated Fig. 4 circle: error after a Sim(3)
+//    alignment and an SVG map (--svg PATH, default rbslam_mono_demo.svg in the working folder).
+// Usage: rbslam_slam_demo [--seed S] [--loops N] [--svg PATH]; RBSLAM_DEMO_TRACE=1 prints the
+// monocular filter's telemetry per frame.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +15,7 @@
 
 #include "grid_sim/box_filter_params.h"
 #include "grid_sim/box_scenario.h"
+#include "mono_demo.h"
 #include "mono/synthetic_scene.h"
 #include "rbslam/grid/grid_slam.h"
 #include "rbslam/mono/pose_search.h"
@@ -141,13 +145,16 @@ int BoxWorld(const sim::BoxScenario& sc, const sim::BoxScenarioParams& sp, Propo
 int main(int argc, char** argv) {
   std::uint64_t seed = 3;
   int loops = 10;
+  const char* svg = "rbslam_mono_demo.svg";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     } else if (std::strcmp(argv[i], "--loops") == 0 && i + 1 < argc) {
       loops = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
+      svg = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: rbslam_slam_demo [--seed S] [--loops N]\n");
+      std::fprintf(stderr, "usage: rbslam_slam_demo [--seed S] [--loops N] [--svg PATH]\n");
       return 2;
     }
   }
@@ -166,5 +173,6 @@ int main(int argc, char** argv) {
     rc |= BoxWorld(sc, sp, proposal, seed);
   }
   std::printf("(one seed; the 30-run experiment: rbslam_lookahead_boxes; Fig. 3: rbslam_fig3)\n");
+  rc |= demo::MonoDemo(seed, svg);
   return rc;
 }
