@@ -159,6 +159,8 @@ struct MonoCandidate {
   float log_weight = 0.0f;        ///< Eq. 7 [-]
   std::int16_t parent = 0;        ///< j [-]
   std::int16_t hypothesis = 0;    ///< i [-]
+  std::int16_t inliers = 0;       ///< landmarks inside the gate at the candidate [-]
+  std::int16_t seen = 0;          ///< landmarks (non-candidates) of the parent in view [-]
 };
 
 /// Pointers to the storage of a MonoSlam<Config>.
@@ -285,8 +287,9 @@ class MonoSlamCore {
   const mono::MotionHypothesis& ConstantVelocityHypothesis(const MonoParticle& p);
   bool ProposeRefined(int j, const mono::MotionHypothesis& hyp, Span<const MapObservation> obs,
                       MonoCandidate* c);
-  float WeighCandidate(int j, const Se3f& world_T_camera) const;
+  float WeighCandidate(int j, const Se3f& world_T_camera, MonoCandidate* c) const;
   Status ResampleCandidates();
+  Status CheckMapConsistency() const;
   void UpdateLandmarks(int i);
   void UpdateOne(int i, int e, int b, const TriangulationParams& tp);
   static int FindInsertPosition(Span<const LandmarkRef> t, int count, std::uint32_t track);

@@ -32,6 +32,7 @@ Status MonoSlamParams::Validate() const {
       !InRange(max_relative_depth_sigma, 1e-3f, 10.0f) ||
       !InRange(proposal_inflation, 0.0f, 100.0f) ||
       !InRange(init_min_inlier_fraction, 0.0f, 1.0f) ||
+      !InRange(min_landmark_inlier_fraction, 0.0f, 1.0f) ||
       !InRange(motion_prior_rotation_rad, 1e-4f, 1.0f) ||
       !InRange(motion_prior_direction_rad, 1e-4f, 3.2f) || !InRange(fallback_scale_sigma, 0.0f, 10.0f) ||
       !InRange(search_half_range_deg, 0.0f, 45.0f) || !InRange(search_step_deg, 0.05f, 45.0f)) {

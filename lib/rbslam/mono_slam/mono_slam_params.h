@@ -58,8 +58,8 @@ struct KeyframePolicy {
   KeyframeMode mode = KeyframeMode::kAutomatic;  ///< [-]
   std::int32_t init_gap = 10;      ///< kFixed: k, frames between key frames 1 and 2 [frames]
   std::int32_t every = 5;          ///< kFixed: n, frames between later key frames [frames]
-  float init_parallax_rad = 0.03f;  ///< kAutomatic: parallax proxy for initialising (9 px at f = 300) [rad]
-  float parallax_rad = 0.015f;     ///< kAutomatic: parallax proxy for a key frame (4.5 px at f = 300) [rad]
+  float init_parallax_rad = 0.04f;  ///< kAutomatic: parallax proxy for initialising (12 px at f = 300) [rad]
+  float parallax_rad = 0.025f;     ///< kAutomatic: parallax proxy for a key frame (7.5 px at f = 300) [rad]
   float min_tracked_fraction = 0.6f;  ///< kAutomatic: fewer of the last key frame's tracks → key frame [-]
   std::int32_t max_gap = 30;       ///< kAutomatic: a key frame at the latest after this many frames [frames]
 };
@@ -90,8 +90,16 @@ struct MonoSlamParams {
   /// fraction of its distance to the camera (kInverseDepth: σ_ρ / ρ below it) [-].
   float max_relative_depth_sigma = 0.3f;
   float proposal_inflation = 1.0f;   ///< factor on the hypothesis σ when sampling [-]
-  /// kMapRefined's constant-velocity component: σ of its rotation (per axis) and of its
-  /// translation direction (per tangent axis) [rad].
+  /// Add the particle's constant-velocity prediction as one more mixture component (beyond
+  /// the paper): when every hypothesis of the search is false (high outlier rates, low
+  /// parallax) the landmarks can still pick the prediction [-].
+  bool velocity_component = true;
+  /// A key frame whose best candidate has fewer of its landmarks in view inside the gate than
+  /// this fraction fails (NotFound, state unchanged): the map is not corrupted by a false
+  /// motion; the next frame retries from the same key frame [-].
+  float min_landmark_inlier_fraction = 0.3f;
+  /// The constant-velocity component: σ of its rotation (per axis) and of its translation
+  /// direction (per tangent axis) [rad].
   float motion_prior_rotation_rad = 0.035f;
   float motion_prior_direction_rad = 0.1f;
   /// When the scale cannot be estimated (too few landmarks in view): the particle's previous

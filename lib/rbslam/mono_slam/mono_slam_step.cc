@@ -30,6 +30,7 @@ Status MonoSlamCore::Step(double timestamp_s, Span<const mono::MotionHypothesis>
   const std::uint64_t t1 = Now();
   ProposeCandidates(hypothesis_count_);
   const std::uint64_t t2 = Now();
+  RBSLAM_TRY(CheckMapConsistency());
   RBSLAM_TRY(ResampleCandidates());
   ++keyframe_index_;
   for (int i = 0; i < particle_count_; ++i) {
@@ -45,6 +46,22 @@ Status MonoSlamCore::Step(double timestamp_s, Span<const mono::MotionHypothesis>
   telemetry_.hypotheses = hypothesis_count_;
   telemetry_.candidates = candidate_count_;
   return Status::Ok();
+}
+
+Status MonoSlamCore::CheckMapConsistency() const {
+  // The best candidate must explain a fair share of the landmarks it sees; else every
+  // hypothesis was false (or the map is gone) and committing would corrupt the map: the key
+  // frame fails (NotFound, state unchanged) and the next frame tries again from the same key
+  // frame with a longer baseline.
+  const MonoCandidate* best = nullptr;
+  for (int k = 0; k < candidate_count_; ++k) {
+    const MonoCandidate& c = storage_.candidates[static_cast<std::size_t>(k)];
+    if (best == nullptr || c.log_weight > best->log_weight) best = &c;
+  }
+  if (best == nullptr) return Status::NotFound();
+  if (best->seen < params_.min_scale_landmarks) return Status::Ok();  // too few to judge
+  const float fraction = static_cast<float>(best->inliers) / static_cast<float>(best->seen);
+  return fraction >= params_.min_landmark_inlier_fraction ? Status::Ok() : Status::NotFound();
 }
 
 bool MonoSlamCore::UsableForScale(const Landmark& lm, const Se3f& world_T_camera) const {
@@ -97,10 +114,10 @@ void MonoSlamCore::ProposeCandidates(int hypotheses) {
     const MonoParticle& p = storage_.particles[static_cast<std::size_t>(j)];
     const int n_obs = GatherMapObservations(j);
     const Span<const MapObservation> obs(storage_.map_obs.data(), static_cast<std::size_t>(n_obs));
-    // kMapRefined adds one component: the particle's constant-velocity prediction with a wide
+    // Optionally one more component: the particle's constant-velocity prediction with a wide
     // covariance (motion_prior_rotation_rad / _direction_rad), so that the map keeps the
     // track when every hypothesis of the search is false (high outlier rates, low parallax).
-    const int components = hypotheses + (params_.proposal == Proposal::kMapRefined ? 1 : 0);
+    const int components = hypotheses + (params_.velocity_component ? 1 : 0);
     for (int h = 0; h < components; ++h) {
       const mono::MotionHypothesis& hyp =
           h < hypotheses ? (*storage_.hypotheses)[static_cast<std::size_t>(h)]
@@ -109,7 +126,7 @@ void MonoSlamCore::ProposeCandidates(int hypotheses) {
       c.parent = static_cast<std::int16_t>(j);
       c.hypothesis = static_cast<std::int16_t>(h);
       if (params_.proposal == Proposal::kMapRefined && ProposeRefined(j, hyp, obs, &c)) continue;
-      if (h == hypotheses) continue;  // the constant-velocity component needs the map
+
       So3f R;
       Vec3f t;
       static_cast<void>(SampleRelativeMotion(hyp, params_.proposal_inflation, rng_, &R, &t));
@@ -124,7 +141,7 @@ void MonoSlamCore::ProposeCandidates(int hypotheses) {
       }
       c.previous_T_camera = Se3f(R, s * t);
       c.world_T_camera = p.world_T_camera * c.previous_T_camera;
-      c.log_weight = p.log_weight + WeighCandidate(j, c.world_T_camera);
+      c.log_weight = p.log_weight + WeighCandidate(j, c.world_T_camera, &c);
     }
   }
 }
@@ -193,16 +210,20 @@ bool MonoSlamCore::ProposeRefined(int j, const mono::MotionHypothesis& hyp,
   c->world_T_camera = rp.mean * Se3f::Exp(chol.L() * n);
   c->previous_T_camera = p.world_T_camera.Inverse() * c->world_T_camera;
   c->log_weight = p.log_weight + rp.log_evidence;
+  c->inliers = static_cast<std::int16_t>(rp.inliers);
+  c->seen = static_cast<std::int16_t>(obs.size());
   return true;
 }
 
-float MonoSlamCore::WeighCandidate(int j, const Se3f& world_T_camera) const {
+float MonoSlamCore::WeighCandidate(int j, const Se3f& world_T_camera, MonoCandidate* c) const {
   // Eq. 7 over the particle's landmarks seen in this frame (candidates carry no position).
   const MonoParticle& p = storage_.particles[static_cast<std::size_t>(j)];
   const Span<const LandmarkRef> t = table(j);
   const float log_eps = std::log(params_.outlier_probability > 0.0f ? params_.outlier_probability : 1e-6f);
   float log_w = 0.0f;
   std::int32_t e = 0;
+  c->inliers = 0;
+  c->seen = 0;
   for (std::int32_t b = 0; b < frame_count_ && e < p.landmark_count; ++b) {
     const std::uint32_t track = storage_.frame[static_cast<std::size_t>(b)].track_id;
     while (e < p.landmark_count && t[static_cast<std::size_t>(e)].track_id < track) ++e;
@@ -216,6 +237,7 @@ float MonoSlamCore::WeighCandidate(int j, const Se3f& world_T_camera) const {
             ? PredictObservation(world_T_camera, lm.world_p, &z_hat, &J)
             : PredictInverseDepth(lm.world_T_anchor, lm.inverse_depth, world_T_camera, &z_hat, &J);
     ObservationTerm term;
+    ++c->seen;
     if (!in_front) {
       log_w += log_eps;  // a landmark behind the camera: only the outlier explains it
       continue;
@@ -223,6 +245,7 @@ float MonoSlamCore::WeighCandidate(int j, const Se3f& world_T_camera) const {
     const Mat2f S = InnovationCovariance(J, lm.covariance.Full(), noise_.sigma);
     if (EvaluateObservation(storage_.frame_z[static_cast<std::size_t>(b)] - z_hat, S, noise_, &term)) {
       log_w += term.log_ratio;
+      if (term.mahalanobis2 <= params_.gate_mahalanobis2) ++c->inliers;
     }
   }
   return log_w;
