@@ -17,6 +17,8 @@
 namespace rbslam::mono_slam {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 Se3f PoseA() { return Se3f(So3f::FromRollPitchYaw(0.02f, -0.05f, 0.1f), Vec3f(0.1f, -0.2f, 0.3f)); }
 Se3f PoseB() { return Se3f(So3f::FromRollPitchYaw(-0.03f, 0.08f, 0.04f), Vec3f(0.9f, -0.1f, 0.5f)); }
 
@@ -90,8 +92,8 @@ TEST_CASE("Eq. 7 weight: N(z; h(m̂), R + J Σ Jᵀ) equals the brute-force inte
         const Eigen::Vector3d m = m_hat.cast<double>() + L * u;
         const Eigen::Vector2d zm(m.x() / m.z(), m.y() / m.z());
         const Eigen::Vector2d r = z.cast<double>() - zm;
-        const double pz = std::exp(-0.5 * r.squaredNorm() / (sigma * sigma)) / (2.0 * M_PI * sigma * sigma);
-        const double pu = std::exp(-0.5 * u.squaredNorm()) / std::pow(2.0 * M_PI, 1.5);
+        const double pz = std::exp(-0.5 * r.squaredNorm() / (sigma * sigma)) / (2.0 * kPi * sigma * sigma);
+        const double pu = std::exp(-0.5 * u.squaredNorm()) / std::pow(2.0 * kPi, 1.5);
         integral += pz * pu * du * du * du;
       }
     }
