@@ -18,6 +18,14 @@ namespace {
 using SmallConfig = MonoSlamConfig<8, 64, 128, 1024, 512, 4>;
 using TinyPoolConfig = MonoSlamConfig<4, 64, 64, 96, 256, 2>;
 
+// The statistical runs (hundreds of key frames) take minutes under qemu: on the boards the
+// suite runs the exact, error and capacity cases, on the hosts everything.
+#if defined(RBSLAM_BARE_METAL) && RBSLAM_BARE_METAL
+constexpr bool kOnBoard = true;
+#else
+constexpr bool kOnBoard = false;
+#endif
+
 MonoSlamParams FixedParams(int particles = 8, int hypotheses = 4) {
   MonoSlamParams p;
   p.particles = particles;
@@ -25,6 +33,11 @@ MonoSlamParams FixedParams(int particles = 8, int hypotheses = 4) {
   p.keyframes.mode = KeyframeMode::kFixed;
   p.keyframes.init_gap = 4;  // 6° of arc on the test circle
   p.keyframes.every = 2;     // 3° of arc
+#if defined(RBSLAM_BARE_METAL) && RBSLAM_BARE_METAL
+  // The pose search's score table holds 4,096 rotation cells on bare metal (pose_search_core.h):
+  // ±7° at 1° (3,375 cells) instead of ±10° (9,261).
+  p.search_half_range_deg = 7.0f;
+#endif
   return p;
 }
 
@@ -63,6 +76,8 @@ TEST_CASE("MonoSlam: noise-free circle, pose error ~0 after alignment") {
     failed = Run(slam, scene, rng, 0, sc.frames);
   }
   CHECK(failed == 0);
+  INFO("last key-frame status " << static_cast<int>(slam.telemetry().last_status.code()) << ", matches "
+       << slam.telemetry().matches << ", rotations scored " << slam.telemetry().rotations_scored);
   REQUIRE(slam.has_map());
   float rot = 0.0f;
   const float err = test::MaxAlignedError(slam, scene, slam.best_particle(), &rot);
@@ -76,7 +91,7 @@ TEST_CASE("MonoSlam: noise-free circle, pose error ~0 after alignment") {
   CHECK(slam.telemetry().keyframes == 29u);
 }
 
-TEST_CASE("MonoSlam: noisy circle (0.5 px) stays within 5 % of the path, both proposals") {
+TEST_CASE("MonoSlam: noisy circle (0.5 px) stays within 5 % of the path, both proposals" * doctest::skip(kOnBoard)) {
   for (Proposal proposal : {Proposal::kMotion, Proposal::kMapRefined}) {
   static MonoSlam<SmallConfig> slam;
   test::SceneConfig sc;
@@ -101,7 +116,7 @@ TEST_CASE("MonoSlam: noisy circle (0.5 px) stays within 5 % of the path, both pr
   }
 }
 
-TEST_CASE("MonoSlam: 20 % outliers per image: every key frame is processed and the map is kept") {
+TEST_CASE("MonoSlam: 20 % outliers per image: every key frame is processed and the map is kept" * doctest::skip(kOnBoard)) {
   static MonoSlam<SmallConfig> slam;
   test::SceneConfig sc;
   sc.pixel_sigma = 0.5f;
@@ -285,7 +300,7 @@ TEST_CASE("MonoSlam: a static camera never initialises a map and never drifts") 
   }
 }
 
-TEST_CASE("MonoSlam: automatic key frames on the circle") {
+TEST_CASE("MonoSlam: automatic key frames on the circle" * doctest::skip(kOnBoard)) {
   static MonoSlam<SmallConfig> slam;
   test::SceneConfig sc;
   sc.frames = 121;  // 0.75° of arc per frame
@@ -406,7 +421,7 @@ TEST_CASE("MonoSlam: best-only locks onto a false best hypothesis; the mixture k
   CHECK(errors[1] < 0.5f);
 }
 
-TEST_CASE("MonoSlam: inverse-depth landmarks track the circle") {
+TEST_CASE("MonoSlam: inverse-depth landmarks track the circle" * doctest::skip(kOnBoard)) {
   static MonoSlam<SmallConfig> slam;
   test::SceneConfig sc;
   sc.pixel_sigma = 0.5f;
