@@ -16,10 +16,12 @@
 // and the 95th percentile of the per-key-frame total over every step of every repetition.
 //
 // Usage: rbslam_bench_mono_slam [--quick] [--reps N] [--frames K] [--only filter|full|grid]
-//                               [--profile-filter SECONDS]
+//                               [--proposal motion|refined] [--landmark tri|invdepth]
+//                               [--particles 20|8] [--profile-filter SECONDS [--profile-h H]]
 //   --quick: 2 repetitions (1 for the searches), 16 frames: a few seconds.
-//   --profile-filter S: only the filter (20 particles, H = 8, 20 % outliers, defaults) in a
-//     loop for ~S seconds of CPU, for `perf record`.
+//   --profile-filter S: only the filter (20 particles, H = 8 or --profile-h, 20 % outliers,
+//     defaults) in a loop for ~S seconds of CPU, for `perf record` (the recording passes and
+//     each sequence's initialisation run the pose search too: ignore rbslam::mono::*).
 #include <time.h>
 
 #include <algorithm>
@@ -167,11 +169,40 @@ struct Sample {
 };
 
 struct RepResult {
+  float error_m = -1.0f;   ///< best particle: max key-frame position error after alignment [m]
   std::vector<Sample> ok;  ///< successful steps
   int steps = 0;           ///< steps attempted
   int failed = 0;
   int inits = 0;           ///< calls past frame 1 that (re-)initialised instead (not timed)
 };
+
+/// The best particle's key frames against the truth: frame of the first key frame aligned, the
+/// scale from the first baseline (as tests/mono_slam/test_scene.h); the largest position error
+/// over the key frames of the current segment [m] (-1: fewer than 2 key frames).
+template <class Slam>
+float MaxAlignedError(const Slam& slam, const SceneData& d) {
+  static KeyframePoint points[4096];
+  const int n = slam.CopyTrajectory(slam.best_particle(), Span<KeyframePoint>(points, 4096));
+  int first = 0;
+  for (int k = 0; k < n; ++k) {
+    if (points[k].segment != points[n - 1].segment) first = k + 1;
+  }
+  if (n - first < 2) return -1.0f;
+  auto gt = [&](int k) {
+    return ToFloat(d.scene.frames[static_cast<std::size_t>(points[k].frame)].world_T_camera);
+  };
+  const Se3f g0 = gt(first);
+  const Se3f e0 = points[first].world_T_camera;
+  const float s = (gt(first + 1).translation() - g0.translation()).norm() /
+                  (points[first + 1].world_T_camera.translation() - e0.translation()).norm();
+  float worst = 0.0f;
+  for (int k = first; k < n; ++k) {
+    const Se3f g = g0.Inverse() * gt(k);
+    const Se3f e = e0.Inverse() * points[k].world_T_camera;
+    worst = std::max(worst, (g.translation() - s * e.translation()).norm());
+  }
+  return worst;
+}
 
 template <class Slam>
 RepResult RunOnce(Slam& slam, const Spec& spec, const SceneData& d,
@@ -228,6 +259,7 @@ RepResult RunOnce(Slam& slam, const Spec& spec, const SceneData& d,
     m.hypotheses = t.hypotheses;
     r.ok.push_back(m);
   }
+  if (slam.has_map()) r.error_m = MaxAlignedError(slam, d);
   return r;
 }
 
@@ -280,17 +312,18 @@ const char* ProposalName(Proposal p) { return p == Proposal::kMotion ? "motion" 
 const char* LandmarkName(LandmarkUpdate l) { return l == LandmarkUpdate::kTriangulation ? "tri" : "invdepth"; }
 
 void PrintHeader() {
-  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s\n",
+  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s %6s\n",
               "mode", "N", "H", "prop", "landmark", "outl", "ok", "lms", "search", "propose",
-              "resample", "landmarks", "filter", "total", "p95tot");
-  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s\n", "",
+              "resample", "landmarks", "filter", "total", "p95tot", "err");
+  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s %6s\n", "",
               "", "", "", "", "[%]", "steps", "", "min/med ms", "min/med ms", "min/med ms",
-              "min/med ms", "min/med ms", "min/med ms", "ms");
+              "min/med ms", "min/med ms", "min/med ms", "ms", "m");
 }
 
 void RunRow(const Spec& spec, float outliers, const SceneData& d, int reps) {
   std::vector<double> search, propose, resample, landmarks, filter, total, all_totals;
   int ok = 0, steps = 0, inits = 0;
+  float err = -1.0f;
   double lms = 0;
   int lms_n = 0;
   for (int r = 0; r < reps; ++r) {
@@ -298,6 +331,7 @@ void RunRow(const Spec& spec, float outliers, const SceneData& d, int reps) {
     ok += static_cast<int>(res.ok.size());
     steps += res.steps;
     inits += res.inits;
+    err = std::max(err, res.error_m);
     if (res.ok.empty()) continue;
     double s = 0, p = 0, rs = 0, l = 0, t = 0;
     for (const Sample& m : res.ok) {
@@ -334,10 +368,10 @@ void RunRow(const Spec& spec, float outliers, const SceneData& d, int reps) {
   char okbuf[16];
   std::snprintf(okbuf, sizeof(okbuf), "%d/%d%s", ok / std::max(1, reps), steps / std::max(1, reps),
                 inits > 0 ? "*" : "");
-  std::printf("%-6s %3d %2d %-7s %-8s %4.0f %6s %4.0f | %s %s %s %s %s %s %7.3f\n", spec.mode,
+  std::printf("%-6s %3d %2d %-7s %-8s %4.0f %6s %4.0f | %s %s %s %s %s %s %7.3f %6.3f\n", spec.mode,
               spec.particles, spec.H, ProposalName(spec.proposal), LandmarkName(spec.landmarks),
               100.0f * outliers, okbuf, lms_n > 0 ? lms / lms_n : 0.0, cell(search), cell(propose),
-              cell(resample), cell(landmarks), cell(filter), cell(total), p95);
+              cell(resample), cell(landmarks), cell(filter), cell(total), p95, err);
   std::fflush(stdout);
 }
 
@@ -350,6 +384,10 @@ int main(int argc, char** argv) {
   int frames = 72;
   const char* only = nullptr;
   double profile_s = 0.0;
+  int profile_h = 8;
+  int only_proposal = -1;   // --proposal motion|refined
+  int only_landmark = -1;   // --landmark tri|invdepth
+  int only_particles = -1;  // --particles 20|8
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       reps = 2;
@@ -365,9 +403,18 @@ int main(int argc, char** argv) {
       only = argv[++i];
     } else if (std::strcmp(argv[i], "--profile-filter") == 0 && i + 1 < argc) {
       profile_s = std::atof(argv[++i]);
+    } else if (std::strcmp(argv[i], "--proposal") == 0 && i + 1 < argc) {
+      only_proposal = std::strcmp(argv[++i], "refined") == 0 ? 1 : 0;
+    } else if (std::strcmp(argv[i], "--landmark") == 0 && i + 1 < argc) {
+      only_landmark = std::strcmp(argv[++i], "invdepth") == 0 ? 1 : 0;
+    } else if (std::strcmp(argv[i], "--particles") == 0 && i + 1 < argc) {
+      only_particles = std::atoi(argv[++i]) == 8 ? 1 : 0;
+    } else if (std::strcmp(argv[i], "--profile-h") == 0 && i + 1 < argc) {
+      profile_h = std::min(8, std::max(1, std::atoi(argv[++i])));
     } else {
       std::printf("usage: %s [--quick] [--reps N] [--frames K] [--only filter|full|grid] "
-                  "[--profile-filter SECONDS]\n", argv[0]);
+                  "[--proposal motion|refined] [--landmark tri|invdepth] [--particles 20|8] "
+                  "[--profile-filter SECONDS [--profile-h H]]\n", argv[0]);
       return 2;
     }
   }
@@ -395,20 +442,23 @@ int main(int argc, char** argv) {
 
   if (profile_s > 0.0) {
     Spec s;
+    s.H = profile_h;
     const std::uint64_t t0 = ThreadNs();
     int runs = 0;
     while (1e-9 * static_cast<double>(ThreadNs() - t0) < profile_s) {
       RunOnce(g_host, s, data[0]);
       ++runs;
     }
-    std::printf("profile: %d sequences of the filter (N 20, H 8, 20 %% outliers)\n", runs);
+    std::printf("profile: %d sequences of the filter (N 20, H %d, 20 %% outliers)\n", runs, profile_h);
     return 0;
   }
 
   std::printf("\nper sequential key frame, thread CPU time; min/med over repetitions of the mean "
               "over the sequence; p95tot over all key frames; ok = successful steps per repetition; "
               "lms = landmarks of the best particle (mean); * = some frames after frame 1 re-initialised "
-              "(the search ran there: not counted as steps)\n");
+              "(the search ran there: not counted as steps); err = the best particle's largest key-frame "
+              "position error after aligning the first key frame and the first baseline (worst "
+              "repetition; the path is a 7 m circle, 0.61 m per frame)\n");
   std::printf("filter = propose + resample + landmarks (the filter without the search); total = the "
               "whole AddKeyframeWithHypotheses / AddFrame call\n\n");
   PrintHeader();
@@ -419,8 +469,11 @@ int main(int argc, char** argv) {
   const LandmarkUpdate lus[2] = {LandmarkUpdate::kTriangulation, LandmarkUpdate::kInverseDepth};
   if (run_filter) {
     for (int small = 0; small < 2; ++small) {
+      if (only_particles >= 0 && small != only_particles) continue;
       for (int p = 0; p < 2; ++p) {
+        if (only_proposal >= 0 && p != only_proposal) continue;
         for (int l = 0; l < 2; ++l) {
+          if (only_landmark >= 0 && l != only_landmark) continue;
           for (int o = 0; o < 2; ++o) {
             for (int H : {1, 2, 4, 8}) {
               if (small && H > SmallConfig::kMaxHypotheses) continue;
@@ -440,8 +493,11 @@ int main(int argc, char** argv) {
   }
   if (run_full) {
     for (int small = 0; small < 2; ++small) {
+      if (only_particles >= 0 && small != only_particles) continue;
       for (int p = 0; p < 2; ++p) {
+        if (only_proposal >= 0 && p != only_proposal) continue;
         for (int l = 0; l < 2; ++l) {
+          if (only_landmark >= 0 && l != only_landmark) continue;
           for (int o = 0; o < 2; ++o) {
             Spec s;
             s.mode = "c2f";
@@ -459,6 +515,7 @@ int main(int argc, char** argv) {
   }
   if (run_grid) {
     for (int small = 0; small < 2; ++small) {
+      if (only_particles >= 0 && small != only_particles) continue;
       for (int o = 0; o < 2; ++o) {
         Spec s;
         s.mode = "grid";
