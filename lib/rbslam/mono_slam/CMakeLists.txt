@@ -6,6 +6,7 @@ rbslam_add_module(mono_slam SOURCES
   landmark_table.h
   map_refined_proposal.cc
   map_refined_proposal.h
+  median.h
   mono_slam.cc
   mono_slam.h
   mono_slam_init.cc

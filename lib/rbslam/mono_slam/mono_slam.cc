@@ -5,22 +5,10 @@
 
 #include <cmath>
 
+#include "rbslam/mono_slam/median.h"
+
 namespace rbslam::mono_slam {
 namespace {
-
-/// Median of v[0..n) (insertion sort in place, n ≤ 64).
-float MedianInPlace(float* v, std::int32_t n) {
-  for (std::int32_t i = 1; i < n; ++i) {
-    const float x = v[i];
-    std::int32_t j = i;
-    while (j > 0 && v[j - 1] > x) {
-      v[j] = v[j - 1];
-      --j;
-    }
-    v[j] = x;
-  }
-  return v[n / 2];
-}
 
 bool FiniteRotation(const So3f& r) {
   return r.quaternion().coeffs().allFinite() &&
@@ -199,24 +187,23 @@ Status MonoSlamCore::FinishFrame(std::int32_t n) {
   return Status::Ok();
 }
 
-Status MonoSlamCore::AddFrame(Span<const TrackObservation> observations, double timestamp_s,
-                              const So3f* gyro_previous_R_current) {
+Status MonoSlamCore::CheckFrameArguments(double timestamp_s, const So3f* gyro) const {
   if (!initialized_) return Status::FailedPrecondition();
   if (!std::isfinite(timestamp_s)) return Status::InvalidArgument();
-  if (gyro_previous_R_current != nullptr && !FiniteRotation(*gyro_previous_R_current)) {
-    return Status::InvalidArgument();
-  }
+  if (gyro != nullptr && !FiniteRotation(*gyro)) return Status::InvalidArgument();
+  return Status::Ok();
+}
+
+Status MonoSlamCore::AddFrame(Span<const TrackObservation> observations, double timestamp_s,
+                              const So3f* gyro_previous_R_current) {
+  RBSLAM_TRY(CheckFrameArguments(timestamp_s, gyro_previous_R_current));
   RBSLAM_TRY(LoadPixels(observations));
   return ProcessLoadedFrame(timestamp_s, gyro_previous_R_current, {}, false);
 }
 
 Status MonoSlamCore::AddFrameBearings(Span<const BearingObservation> observations,
                                       double timestamp_s, const So3f* gyro_previous_R_current) {
-  if (!initialized_) return Status::FailedPrecondition();
-  if (!std::isfinite(timestamp_s)) return Status::InvalidArgument();
-  if (gyro_previous_R_current != nullptr && !FiniteRotation(*gyro_previous_R_current)) {
-    return Status::InvalidArgument();
-  }
+  RBSLAM_TRY(CheckFrameArguments(timestamp_s, gyro_previous_R_current));
   RBSLAM_TRY(LoadFrame(observations));
   return ProcessLoadedFrame(timestamp_s, gyro_previous_R_current, {}, false);
 }
@@ -224,8 +211,7 @@ Status MonoSlamCore::AddFrameBearings(Span<const BearingObservation> observation
 Status MonoSlamCore::AddKeyframeWithHypotheses(Span<const BearingObservation> observations,
                                                double timestamp_s,
                                                Span<const mono::MotionHypothesis> hypotheses) {
-  if (!initialized_) return Status::FailedPrecondition();
-  if (!std::isfinite(timestamp_s)) return Status::InvalidArgument();
+  RBSLAM_TRY(CheckFrameArguments(timestamp_s, nullptr));
   if (hypotheses.empty() || hypotheses.size() > storage_.hypotheses->capacity()) {
     return hypotheses.empty() ? Status::InvalidArgument() : Status::OutOfRange();
   }

@@ -56,6 +56,7 @@
 #include "rbslam/geometry/se3.h"
 #include "rbslam/mono/motion_hypothesis.h"
 #include "rbslam/mono/pose_search.h"
+#include "rbslam/mono_slam/inverse_depth.h"
 #include "rbslam/mono_slam/landmark.h"
 #include "rbslam/mono_slam/landmark_table.h"
 #include "rbslam/mono_slam/mono_slam_params.h"
@@ -264,6 +265,9 @@ class MonoSlamCore {
   Status LoadFrame(Span<const BearingObservation> observations);
   Status LoadPixels(Span<const TrackObservation> observations);
   Status FinishFrame(std::int32_t n);
+  Status CheckFrameArguments(double timestamp_s, const So3f* gyro) const;
+  bool UpdateInverseDepthEntry(int i, int e, const Vec2f& z);
+  InverseDepthPrior InverseDepthPriorParams() const;
   bool InverseDepthWorld(const Landmark& lm, Vec3f* world_p, Mat3f* covariance) const;
   Status ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
                             Span<const mono::MotionHypothesis> external, bool force_keyframe);

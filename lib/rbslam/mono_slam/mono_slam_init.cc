@@ -179,13 +179,9 @@ bool MonoSlamCore::CreateTwoViewLandmark(int i, const Se3f& world_T_anchor, cons
     lm.covariance = SymMat3f::FromFull(tri.covariance);
     lm.state = LandmarkState::kTriangulated;
   } else {
-    InverseDepthPrior prior;
-    prior.rho = params_.inverse_depth_rho;
-    prior.rho_sigma = params_.inverse_depth_rho_sigma;
-    prior.sigma = noise_.sigma;
     Vec3f m;
     Mat3f cov;
-    if (!InitInverseDepth(q_anchor, prior, &m, &cov)) return false;
+    if (!InitInverseDepth(q_anchor, InverseDepthPriorParams(), &m, &cov)) return false;
     if (!UpdateInverseDepth(world_T_anchor, p.world_T_camera,
                             storage_.frame_z[static_cast<std::size_t>(b)], noise_.sigma, 1e-6f, &m,
                             &cov).ok()) {

@@ -112,19 +112,44 @@ void MonoSlamCore::AddNewLandmark(int i, int b) {
   lm.views = 1;
   lm.state = LandmarkState::kCandidate;
   if (params_.landmark_update == LandmarkUpdate::kInverseDepth) {
-    InverseDepthPrior prior;
-    prior.rho = params_.inverse_depth_rho;
-    prior.rho_sigma = params_.inverse_depth_rho_sigma;
-    prior.sigma = noise_.sigma;
     Vec3f m;
     Mat3f cov;
-    if (!InitInverseDepth(o.bearing, prior, &m, &cov)) return;
+    if (!InitInverseDepth(o.bearing, InverseDepthPriorParams(), &m, &cov)) return;
     lm.inverse_depth = m;
     lm.covariance = SymMat3f::FromFull(cov);
     // Not used for weights or scale until a second view has updated it (state stays a
     // candidate until then: one view says nothing about the depth).
   }
   static_cast<void>(InsertNewLandmark(i, lm));
+}
+
+bool MonoSlamCore::UpdateInverseDepthEntry(int i, int e, const Vec2f& z) {
+  const MonoParticle& p = storage_.particles[static_cast<std::size_t>(i)];
+  const Landmark& lm = storage_.pool->get(table(i)[static_cast<std::size_t>(e)].id);
+  Vec3f m = lm.inverse_depth;
+  Mat3f cov = lm.covariance.Full();
+  if (!UpdateInverseDepth(lm.world_T_anchor, p.world_T_camera, z, noise_.sigma, 1e-6f, &m, &cov).ok()) {
+    return false;
+  }
+  if (!MakeEntryWritable(i, e)) return false;
+  Landmark& w = storage_.pool->mutable_get(table(i)[static_cast<std::size_t>(e)].id);
+  w.inverse_depth = m;
+  w.covariance = SymMat3f::FromFull(cov);
+  w.state = LandmarkState::kInverseDepth;  // a candidate becomes usable after its second view
+  if (w.views < 0xFFFFu) ++w.views;
+  w.last_keyframe = keyframe_index_;
+  Vec3f wp;
+  Mat3f wc;
+  if (InverseDepthToWorld(w.world_T_anchor, m, cov, &wp, &wc)) w.world_p = wp;
+  return true;
+}
+
+InverseDepthPrior MonoSlamCore::InverseDepthPriorParams() const {
+  InverseDepthPrior prior;
+  prior.rho = params_.inverse_depth_rho;
+  prior.rho_sigma = params_.inverse_depth_rho_sigma;
+  prior.sigma = noise_.sigma;
+  return prior;
 }
 
 void MonoSlamCore::UpdateLandmarks(int i) {
@@ -180,22 +205,7 @@ void MonoSlamCore::UpdateOne(int i, int e, int b, const TriangulationParams& tp)
   const Vec2f& z = storage_.frame_z[static_cast<std::size_t>(b)];
   if (lm.state == LandmarkState::kCandidate) {
     if (params_.landmark_update == LandmarkUpdate::kInverseDepth) {
-      Vec3f m = lm.inverse_depth;
-      Mat3f cov = lm.covariance.Full();
-      if (!UpdateInverseDepth(lm.world_T_anchor, p.world_T_camera, z, noise_.sigma, 1e-6f, &m, &cov).ok()) {
-        return;
-      }
-      if (!MakeEntryWritable(i, e)) return;
-      Landmark& w = storage_.pool->mutable_get(table(i)[static_cast<std::size_t>(e)].id);
-      w.inverse_depth = m;
-      w.covariance = SymMat3f::FromFull(cov);
-      w.state = LandmarkState::kInverseDepth;
-      w.views = 2;
-      w.last_keyframe = keyframe_index_;
-      Vec3f wp;
-      Mat3f wc;
-      if (InverseDepthToWorld(w.world_T_anchor, m, cov, &wp, &wc)) w.world_p = wp;
-      table(i)[static_cast<std::size_t>(e)].last_seen = keyframe_index_;
+      if (UpdateInverseDepthEntry(i, e, z)) table(i)[static_cast<std::size_t>(e)].last_seen = keyframe_index_;
       return;
     }
     Triangulation tri;
@@ -232,20 +242,7 @@ void MonoSlamCore::UpdateOne(int i, int e, int b, const TriangulationParams& tp)
   ref.outlier_streak = 0;
   ref.last_seen = keyframe_index_;
   if (lm.state == LandmarkState::kInverseDepth) {
-    Vec3f m = lm.inverse_depth;
-    Mat3f cov = lm.covariance.Full();
-    if (!UpdateInverseDepth(lm.world_T_anchor, p.world_T_camera, z, noise_.sigma, 1e-6f, &m, &cov).ok()) {
-      return;
-    }
-    if (!MakeEntryWritable(i, e)) return;
-    Landmark& w = storage_.pool->mutable_get(table(i)[static_cast<std::size_t>(e)].id);
-    w.inverse_depth = m;
-    w.covariance = SymMat3f::FromFull(cov);
-    if (w.views < 0xFFFFu) ++w.views;
-    w.last_keyframe = keyframe_index_;
-    Vec3f wp;
-    Mat3f wc;
-    if (InverseDepthToWorld(w.world_T_anchor, m, cov, &wp, &wc)) w.world_p = wp;
+    static_cast<void>(UpdateInverseDepthEntry(i, e, z));
     return;
   }
   // The paper's rule: re-triangulate from (anchor, current) and keep the smaller covariance.

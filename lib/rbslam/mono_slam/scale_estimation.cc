@@ -3,24 +3,11 @@
 #include <cmath>
 
 #include "rbslam/geometry/cholesky.h"
+#include "rbslam/mono_slam/median.h"
 #include "rbslam/mono_slam/observation_model.h"
 
 namespace rbslam::mono_slam {
 namespace {
-
-/// In-place selection of the median of v[0..n) (insertion sort: n ≤ 64 in the filter).
-float Median(float* v, std::size_t n) {
-  for (std::size_t i = 1; i < n; ++i) {
-    const float x = v[i];
-    std::size_t j = i;
-    while (j > 0 && v[j - 1] > x) {
-      v[j] = v[j - 1];
-      --j;
-    }
-    v[j] = x;
-  }
-  return n % 2 == 1 ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct Term {
   float r_dot = 0.0f;  ///< Jᵀ S⁻¹ r
@@ -79,7 +66,7 @@ Status EstimateScale(const Se3f& world_T_c1, const So3f& camera1_R_camera2,
     if (std::isfinite(s_k)) scratch[n++] = s_k;
   }
   if (n < static_cast<std::size_t>(params.min_landmarks)) return Status::NotFound();
-  float s = Median(scratch.data(), n);
+  float s = MedianInPlace(scratch.data(), static_cast<std::int32_t>(n));
   if (!(s > 0.0f)) return Status::NotFound();
   // Gauss-Newton over the gated landmarks.
   float info = 0.0f;
