@@ -14,6 +14,14 @@
 //   survive : corners of frame 0 tracked 10 and 30 frames on, no replenishment (points that
 //             leave the image count as lost for OpenCV too, as rbslam reports them).
 //   tracker : rbslam FeatureTracker (track + replenish to the target) per frame.
+//   epipolar: (with rbslam::port_file) for every frame i, the seeds of frame i (rbslam's corners,
+//             the same for both) are tracked frame to frame to i+5 by each tracker, without
+//             replenishment; a match (i, i+D), D = 1 and 5, is a seed still tracked in frame
+//             i+D (OpenCV: status set and inside the image). Its error is the Sampson distance
+//             [px] under F = K^-T [t]x R K^-1, (R, t) = camera_{i+D}_T_camera_i from the ground
+//             truth (port_file::ReadTsukubaGroundTruth), K: fx = fy = 615, c = (320, 240) at
+//             640x480; f / 2, c = (c - 0.5) / 2 at 320x240. Untimed. It includes the ground
+//             truth's own error (tests/port_file/tsukuba_test.cc: NCC matches 0.2-1.6 px median).
 // Times: thread CPU time (clock_gettime(CLOCK_THREAD_CPUTIME_ID): the machine is shared), the
 // best of R repetitions of the whole sequence, per frame.
 #include <algorithm>
@@ -34,6 +42,10 @@
 #include "rbslam/vision/lucas_kanade.h"
 #include "rbslam/vision/pyramid.h"
 #include "rbslam/vision/shi_tomasi.h"
+
+#ifdef RBSLAM_BENCH_GROUND_TRUTH
+#include "rbslam/port_file/trajectory_reader.h"
+#endif
 
 #ifdef RBSLAM_BENCH_OPENCV
 #include <opencv2/core.hpp>
@@ -141,6 +153,128 @@ LucasKanadeParams KltParams() {
   return p;
 }
 
+constexpr int kDeltas[2] = {1, 5};           // epipolar error: frame pairs (i, i + D)
+constexpr int kRing = 6;                      // pyramids of frames i .. i + kDeltas[1]
+static_assert(kRing == kDeltas[1] + 1, "the ring holds frames i .. i + the largest D");
+constexpr double kOutlierPx = 2.0;            // "wrong track" proxy [px]
+constexpr double kMinBaselineM = 1e-3;        // pairs with less ground-truth motion skipped [m]
+
+/// Epipolar errors of one tracker: Sampson distances [px] per D.
+struct EpiErrors {
+  std::vector<double> d[2];
+  std::vector<std::uint64_t> key[2];  ///< per d: (frame i << 32) | seed index, increasing
+};
+
+/// The errors of the matches both trackers hold (same frame i, same seed).
+void Common(const EpiErrors& a, const EpiErrors& b, int c, std::vector<double>* da, std::vector<double>* db) {
+  size_t p = 0, q = 0;
+  while (p < a.key[c].size() && q < b.key[c].size()) {
+    if (a.key[c][p] < b.key[c][q]) {
+      ++p;
+    } else if (b.key[c][q] < a.key[c][p]) {
+      ++q;
+    } else {
+      da->push_back(a.d[c][p++]);
+      db->push_back(b.d[c][q++]);
+    }
+  }
+}
+
+std::uint64_t Key(int i, size_t seed) { return (static_cast<std::uint64_t>(i) << 32) | seed; }
+
+#ifdef RBSLAM_BENCH_GROUND_TRUTH
+Pyramid<640, 480, kLevels> g_ring[kRing];
+
+/// Ground truth of one frame size: poses per frame and the pinhole intrinsics [px].
+struct GroundTruth {
+  std::vector<Se3d> world_T_camera;
+  double f = 0, cx = 0, cy = 0;
+};
+
+Mat3d Skew(const Vec3d& v) {
+  Mat3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// Fundamental matrix of pixel pairs (frame i, frame j): x_j^T F x_i = 0; false when the
+/// ground-truth baseline is under kMinBaselineM (epipolar geometry undefined).
+bool Fundamental(const GroundTruth& gt, int i, int j, Mat3d* f) {
+  const Se3d cj_T_ci = gt.world_T_camera[static_cast<size_t>(j)].Inverse() * gt.world_T_camera[static_cast<size_t>(i)];
+  if (cj_T_ci.translation().norm() < kMinBaselineM) return false;
+  const Mat3d e = Skew(cj_T_ci.translation()) * cj_T_ci.rotation().matrix();
+  Mat3d k;
+  k << gt.f, 0, gt.cx, 0, gt.f, gt.cy, 0, 0, 1;
+  const Mat3d k_inv = k.inverse();
+  *f = k_inv.transpose() * e * k_inv;
+  return true;
+}
+
+/// Sampson distance [px] (Hartley & Zisserman Eq. 11.9, square-rooted) of x1 <-> x0 under F.
+double Sampson(const Mat3d& f, double x0, double y0, double x1, double y1) {
+  const Vec3d p0(x0, y0, 1.0), p1(x1, y1, 1.0);
+  const Vec3d fp0 = f * p0, ftp1 = f.transpose() * p1;
+  const double r = p1.dot(fp0);
+  const double den = fp0.x() * fp0.x() + fp0.y() * fp0.y() + ftp1.x() * ftp1.x() + ftp1.y() * ftp1.y();
+  return den > 0 ? std::sqrt(r * r / den) : 0.0;
+}
+
+/// rbslam's KLT: seeds of every frame i chained to i + kDeltas[1]. `skipped` counts pairs
+/// without baseline.
+EpiErrors EpipolarRbslam(const std::vector<Frame>& frames, const std::vector<std::vector<Vec2f>>& seeds,
+                         const GroundTruth& gt, const LucasKanadeParams& kp, size_t* skipped) {
+  EpiErrors e;
+  *skipped = 0;
+  const int n = static_cast<int>(frames.size());
+  for (int j = 0; j < std::min(n, kRing); ++j) {
+    if (!g_ring[j % kRing].Build(frames[static_cast<size_t>(j)].view(), kLevels).ok()) std::abort();
+  }
+  std::vector<Vec2f> cur, nxt;
+  std::vector<TrackStatus> st;
+  std::vector<size_t> idx, keep_idx;
+  for (int i = 0; i + 1 < n; ++i) {
+    cur = seeds[static_cast<size_t>(i)];
+    for (int step = 1; step <= kDeltas[1] && i + step < n && !cur.empty(); ++step) {
+      nxt.resize(cur.size());
+      st.resize(cur.size());
+      if (!g_klt.Track(g_ring[(i + step - 1) % kRing], g_ring[(i + step) % kRing],
+                       Span<const Vec2f>(cur.data(), cur.size()), Span<Vec2f>(nxt.data(), cur.size()),
+                       Span<TrackStatus>(st.data(), cur.size()), Span<float>(), kp).ok()) {
+        std::abort();
+      }
+      if (step == 1) idx.clear();
+      std::vector<Vec2f> keep;
+      keep_idx.clear();
+      for (size_t q = 0; q < cur.size(); ++q) {
+        if (st[q] != TrackStatus::kTracked) continue;
+        keep.push_back(nxt[q]);
+        keep_idx.push_back(step == 1 ? q : idx[q]);
+      }
+      cur.swap(keep);
+      idx.swap(keep_idx);
+      for (int c = 0; c < 2; ++c) {
+        if (step != kDeltas[c]) continue;
+        Mat3d f;
+        if (!Fundamental(gt, i, i + step, &f)) {
+          ++*skipped;
+          continue;
+        }
+        const std::vector<Vec2f>& s0 = seeds[static_cast<size_t>(i)];
+        for (size_t q = 0; q < cur.size(); ++q) {
+          e.d[c].push_back(Sampson(f, s0[idx[q]].x(), s0[idx[q]].y(), cur[q].x(), cur[q].y()));
+          e.key[c].push_back(Key(i, idx[q]));
+        }
+      }
+    }
+    // Frame i is no longer needed: its slot takes frame i + kRing.
+    if (i + kRing < n && !g_ring[i % kRing].Build(frames[static_cast<size_t>(i + kRing)].view(), kLevels).ok()) {
+      std::abort();
+    }
+  }
+  return e;
+}
+#endif
+
 struct Row {
   double det_ms = 0, track_ms = 0, tracker_ms = 0, tracker70_ms = 0;
   double cv_det_ms = 0, cv_track_ms = 0, klt_ms = 0, cv_klt_ms = 0;
@@ -149,9 +283,12 @@ struct Row {
   size_t agree_n = 0;
   size_t survive[2] = {0, 0}, cv_survive[2] = {0, 0}, seeds = 0;
   size_t mean_corners = 0, cv_mean_corners = 0;
+  bool has_epi = false;
+  EpiErrors epi[2];               ///< [0] rbslam, [1] OpenCV
+  size_t epi_skipped = 0;         ///< frame pairs without ground-truth baseline
 };
 
-Row Run(const std::vector<Frame>& frames, int count, int reps) {
+Row Run(const std::vector<Frame>& frames, int count, int reps, const void* ground_truth) {
   Row r;
   const int n = static_cast<int>(frames.size());
   const ShiTomasiParams dp = DetectorParams(count);
@@ -238,6 +375,15 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
       }
     }
   }
+#ifdef RBSLAM_BENCH_GROUND_TRUTH
+  const GroundTruth* gt = static_cast<const GroundTruth*>(ground_truth);
+  if (gt != nullptr) {
+    r.has_epi = true;
+    r.epi[0] = EpipolarRbslam(frames, seeds, *gt, kp, &r.epi_skipped);
+  }
+#else
+  (void)ground_truth;
+#endif
   // The whole front end (FeatureTracker: track + replenish).
   {
     auto cam = PinholeCamera<float>::Create(615.0f * static_cast<float>(frames[0].w) / 640.0f,
@@ -361,6 +507,51 @@ Row Run(const std::vector<Frame>& frames, int count, int reps) {
       }
     }
   }
+#ifdef RBSLAM_BENCH_GROUND_TRUTH
+  if (gt != nullptr) {  // OpenCV: the same chains (see EpipolarRbslam)
+    std::vector<cv::Mat> ring[kRing];
+    for (int j = 0; j < std::min(n, kRing); ++j) {
+      cv::buildOpticalFlowPyramid(mats[static_cast<size_t>(j)], ring[j % kRing], win, kLevels - 1, true);
+    }
+    std::vector<cv::Point2f> cur, nxt;
+    std::vector<unsigned char> s;
+    std::vector<float> err;
+    std::vector<size_t> idx, keep_idx;
+    for (int i = 0; i + 1 < n; ++i) {
+      const std::vector<Vec2f>& s0 = seeds[static_cast<size_t>(i)];
+      cur.clear();
+      for (const Vec2f& p : s0) cur.emplace_back(p.x(), p.y());
+      for (int step = 1; step <= kDeltas[1] && i + step < n && !cur.empty(); ++step) {
+        cv::calcOpticalFlowPyrLK(ring[(i + step - 1) % kRing], ring[(i + step) % kRing], cur, nxt, s, err, win,
+                                 kLevels - 1, crit, 0, 1e-4);
+        if (step == 1) idx.clear();
+        std::vector<cv::Point2f> keep;
+        keep_idx.clear();
+        for (size_t q = 0; q < cur.size(); ++q) {
+          if (!s[q] || nxt[q].x < 0 || nxt[q].y < 0 || nxt[q].x > static_cast<float>(frames[0].w - 1) ||
+              nxt[q].y > static_cast<float>(frames[0].h - 1)) {
+            continue;  // lost, or out of the image (rbslam calls these lost)
+          }
+          keep.push_back(nxt[q]);
+          keep_idx.push_back(step == 1 ? q : idx[q]);
+        }
+        cur.swap(keep);
+        idx.swap(keep_idx);
+        for (int c = 0; c < 2; ++c) {
+          Mat3d f;
+          if (step != kDeltas[c] || !Fundamental(*gt, i, i + step, &f)) continue;
+          for (size_t q = 0; q < cur.size(); ++q) {
+            r.epi[1].d[c].push_back(Sampson(f, s0[idx[q]].x(), s0[idx[q]].y(), cur[q].x, cur[q].y));
+            r.epi[1].key[c].push_back(Key(i, idx[q]));
+          }
+        }
+      }
+      if (i + kRing < n) {
+        cv::buildOpticalFlowPyramid(mats[static_cast<size_t>(i + kRing)], ring[i % kRing], win, kLevels - 1, true);
+      }
+    }
+  }
+#endif
 #endif
   return r;
 }
@@ -394,6 +585,32 @@ int main(int argc, char** argv) {
   }
   std::vector<Frame> half;
   for (const Frame& f : full) half.push_back(Half(f));
+  const void* gt_of[2] = {nullptr, nullptr};  // [0] 320x240, [1] 640x480
+#ifdef RBSLAM_BENCH_GROUND_TRUTH
+  GroundTruth gt[2];
+  {
+    const std::string path = data + "/tsukuba/groundtruth.txt";
+    std::vector<port_file::StampedPose> poses;
+    port_file::ReadError error;
+    const Status s = port_file::ReadTsukubaGroundTruth(path.c_str(), &poses, &error);
+    if (!s.ok() || poses.size() < full.size()) {
+      std::printf("ground truth %s not read (line %u: %s): no epipolar errors\n", path.c_str(),
+                  static_cast<unsigned>(error.line), error.reason);
+    } else {
+      for (int g = 0; g < 2; ++g) {
+        for (size_t k = 0; k < full.size(); ++k) gt[g].world_T_camera.push_back(poses[k].world_T_camera);
+      }
+      gt[1].f = 615.0;  // 640x480
+      gt[1].cx = 320.0;
+      gt[1].cy = 240.0;
+      gt[0].f = 615.0 / 2.0;  // 2x2-averaged: pixel centre x_half = (x_full - 0.5) / 2
+      gt[0].cx = (320.0 - 0.5) / 2.0;
+      gt[0].cy = (240.0 - 0.5) / 2.0;
+      gt_of[0] = &gt[0];
+      gt_of[1] = &gt[1];
+    }
+  }
+#endif
   std::printf("Tsukuba, %zu frames; window %d, %d levels, 30 it / 0.01 px, min eig 1e-4; best of %d; thread CPU time; one thread\n",
               full.size(), kWindow, kLevels, reps);
 #ifdef RBSLAM_BENCH_OPENCV
@@ -404,11 +621,34 @@ int main(int argc, char** argv) {
   std::printf("%-8s %5s | %9s %9s %6s | %9s %9s %6s | %7s %7s %6s | %8s %8s | %7s %7s | %7s %7s | %8s %8s\n", "size", "corn",
               "det ms", "cv det", "ratio", "track ms", "cv track", "ratio", "klt ms", "cv klt", "ratio", "FT ms", "FT70 ms", "trk %", "cv %",
               "med px", "p95 px", "surv 10/30", "cv 10/30");
+  std::vector<std::string> epi_lines;
   for (const std::vector<Frame>* frames : {&half, &full}) {
     for (int count : {50, 150}) {
-      const Row r = Run(*frames, count, reps);
+      const Row r = Run(*frames, count, reps, gt_of[frames == &half ? 0 : 1]);
       char size[32];
       std::snprintf(size, sizeof(size), "%dx%d", (*frames)[0].w, (*frames)[0].h);
+      for (int c = 0; r.has_epi && c < 2; ++c) {
+        auto over = [](const std::vector<double>& d) {
+          return d.empty() ? 0.0
+                           : 100.0 * static_cast<double>(std::count_if(d.begin(), d.end(), [](double v) {
+                               return v > kOutlierPx;
+                             })) / static_cast<double>(d.size());
+        };
+        const std::vector<double>* d[2] = {&r.epi[0].d[c], &r.epi[1].d[c]};
+        std::vector<double> both[2];
+        Common(r.epi[0], r.epi[1], c, &both[0], &both[1]);
+        char line[320];
+        std::snprintf(line, sizeof(line),
+                      "%-8s %5d %3d | %7zu %7zu | %7.3f %7.3f | %7.3f %7.3f | %7.2f %7.2f | %7zu %7.3f %7.3f %7.2f %7.2f\n",
+                      size, count, kDeltas[c], d[0]->size(), d[1]->size(), Percentile(*d[0], 0.5),
+                      Percentile(*d[1], 0.5), Percentile(*d[0], 0.95), Percentile(*d[1], 0.95), over(*d[0]),
+                      over(*d[1]), both[0].size(), Percentile(both[0], 0.95), Percentile(both[1], 0.95),
+                      over(both[0]), over(both[1]));
+        epi_lines.emplace_back(line);
+      }
+      if (r.has_epi && r.epi_skipped > 0) {
+        epi_lines.emplace_back("  (" + std::to_string(r.epi_skipped) + " frame pairs without baseline skipped)\n");
+      }
       std::printf("%-8s %5d | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %7.3f %7.3f %6.2f | %8.3f %8.3f | %7.1f %7.1f | %7.4f %7.4f | %3zu %3zu/%-3zu %3zu %3zu/%-3zu\n",
                   size, count, r.det_ms, r.cv_det_ms, r.cv_det_ms > 0 ? r.det_ms / r.cv_det_ms : 0.0,
                   r.track_ms, r.cv_track_ms, r.cv_track_ms > 0 ? r.track_ms / r.cv_track_ms : 0.0,
@@ -422,5 +662,18 @@ int main(int argc, char** argv) {
               "whenever below the target), FT70: replenish only below 70 %% of the target;\n"
               "trk %%: seeds tracked k -> k+1; med/p95: distance between the two trackers' points (both tracked);\n"
               "surv 10/30: frame-0 corners still tracked 10 and 30 frames later (no replenishment).\n");
+  if (!epi_lines.empty()) {
+    std::printf("\nEpipolar error under the ground-truth poses: Sampson distance [px] of the matches (i, i+D), seeds of\n"
+                "every frame i tracked frame to frame (no replenishment), kept while tracked (OpenCV: and inside the image)\n");
+    std::printf("%-8s %5s %3s | %7s %7s | %7s %7s | %7s %7s | %7s %7s | %7s %7s %7s %7s %7s\n", "size", "corn", "D",
+                "n", "cv n", "med px", "cv med", "p95 px", "cv p95", "> 2px %", "cv >2 %", "both n", "p95", "cv p95",
+                ">2px %", "cv >2 %");
+#ifndef RBSLAM_BENCH_OPENCV
+    std::printf("(OpenCV not built in: its columns are empty)\n");
+#endif
+    for (const std::string& l : epi_lines) std::printf("%s", l.c_str());
+    std::printf("n: matches of each tracker; > 2px: share above 2 px (wrong tracks, plus the ground truth's own error);\n"
+                "both: the matches both trackers hold (same frame i, same seed), each tracker's end point.\n");
+  }
   return 0;
 }
