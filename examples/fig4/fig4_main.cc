@@ -6,7 +6,8 @@
 // percentage of the path, failures, failed key frames and the time per key frame.
 //
 // Usage: rbslam_fig4 [--out DIR] [--path circle|line|both] [--seeds N] [--first-seed S]
-//                    [--rows paper,best_only,ransac,inverse_depth,auto_kf,map_refined,full_grid]
+//                    [--rows paper,best_only,ransac,inverse_depth,auto_kf,map_refined,full_grid,
+//                            paper_cv]
 //                    [--frames K] [--landmarks N] [--particles N] [--init-gap K] [--every N]
 //                    [--outliers F] [--sigma PX] [--plot-seed S] [--ransac-samples N]
 //                    [--ransac-refine] [--fail-ate-pct P] [--quiet]
@@ -56,10 +57,11 @@ enum class Row : int {
   kAutoKeyframes,
   kMapRefined,
   kFullGrid,
+  kPaperVelocity,
   kCount
 };
 const char* const kRowNames[] = {"paper",         "best_only", "ransac",   "inverse_depth",
-                                 "auto_kf",       "map_refined", "full_grid"};
+                                 "auto_kf",       "map_refined", "full_grid", "paper_cv"};
 const char* const kRowLabels[] = {
     "(1) paper: mixture, motion proposal, triangulation, fixed KF, C2F",
     "(2) best hypothesis only",
@@ -67,7 +69,8 @@ const char* const kRowLabels[] = {
     "(4) inverse-depth EKF landmarks",
     "(5) automatic key frames (every frame fed)",
     "(6) map-refined proposal (beyond the paper)",
-    "(7) full-grid search"};
+    "(7) full-grid search",
+    "(8) paper + constant-velocity mixture component (filters that have it)"};
 
 struct Options {
   std::string out = "fig4_out";
@@ -116,7 +119,7 @@ void Usage() {
   std::printf(
       "usage: rbslam_fig4 [--out DIR (fig4_out)] [--path circle|line|both (both)] [--seeds N (30)]\n"
       "                   [--first-seed S (1)] [--rows LIST (paper,best_only,ransac,inverse_depth,\n"
-      "                   auto_kf,map_refined; also full_grid)] [--frames K (sim default)]\n"
+      "                   auto_kf,map_refined; also full_grid, paper_cv)] [--frames K (sim default)]\n"
       "                   [--landmarks N (sim default: circle 50, line 100)] [--particles N (20)]\n"
       "                   [--init-gap K (1)] [--every N (1)] [--outliers F (0.2)] [--sigma PX (0.5)]\n"
       "                   [--plot-seed S (first seed)] [--ransac-samples N (1000)] [--ransac-refine]\n"
@@ -183,7 +186,7 @@ bool ParseArgs(int argc, char** argv, Options* o) {
       if (!value(&v)) return false;
       if (!ParseRows(v, &o->rows)) {
         std::fprintf(stderr, "--rows: a comma-separated list of paper, best_only, ransac, "
-                             "inverse_depth, auto_kf, map_refined, full_grid\n");
+                             "inverse_depth, auto_kf, map_refined, full_grid, paper_cv\n");
         return false;
       }
     } else if (a == "--frames") {
@@ -234,8 +237,8 @@ bool ParseArgs(int argc, char** argv, Options* o) {
 
 // Newer filters have MonoSlamParams::velocity_component (the constant-velocity prediction as
 // one more mixture component, beyond the paper; at the commit measured it is part of
-// kMapRefined only). When the field exists it is set so that every row keeps the meaning it has
-// at that commit: on for map_refined, off elsewhere.
+// kMapRefined only). When the field exists it is set so that every row keeps the meaning it had
+// before it: on for map_refined (and the extra row paper_cv), off elsewhere.
 template <class P, class = void>
 struct HasVelocityComponent : std::false_type {};
 template <class P>
@@ -274,7 +277,7 @@ MonoSlamParams ParamsFor(Row row, const Options& o, std::uint64_t seed) {
     case Row::kFullGrid: p.search_mode = SearchMode::kFullGrid; break;
     default: break;
   }
-  SetVelocityComponent(&p, row == Row::kMapRefined);
+  SetVelocityComponent(&p, row == Row::kMapRefined || row == Row::kPaperVelocity);
   return p;
 }
 
