@@ -11,9 +11,16 @@ target_link_libraries(rbslam_fig4 PRIVATE rbslam::mono_slam rbslam::mono rbslam_
 rbslam_relaxed(rbslam_fig4)
 
 if(RBSLAM_BUILD_TESTS)
-  # One seed, few frames, every default row: exits 0 and writes its CSV (< 10 s).
+  # One seed, the first 12 frames of each path, every default row: exit code 0 and the
+  # "wrote" line (through two_view's check_cli.cmake), then the CSV has its header and 12 runs.
+  set(_smoke ${CMAKE_CURRENT_BINARY_DIR}/fig4_smoke)
   add_test(NAME fig4_smoke
-           COMMAND rbslam_fig4 --seeds 1 --frames 12 --out ${CMAKE_CURRENT_BINARY_DIR}/fig4_smoke)
-  set_tests_properties(fig4_smoke PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig4_runs\\.csv"
-                       TIMEOUT 60)
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_fig4>
+                   "-DARGS=--seeds;1;--frames;12;--quiet;--out;${_smoke}" -DEXPECT_RC=0
+                   "-DREGEX=wrote [^\n]*fig4_runs\\.csv"
+                   -P ${PROJECT_SOURCE_DIR}/examples/two_view/check_cli.cmake)
+  set_tests_properties(fig4_smoke PROPERTIES FIXTURES_SETUP fig4_smoke TIMEOUT 60)
+  add_test(NAME fig4_smoke_csv COMMAND ${CMAKE_COMMAND} -E cat ${_smoke}/fig4_runs.csv)
+  set_tests_properties(fig4_smoke_csv PROPERTIES FIXTURES_REQUIRED fig4_smoke
+                       PASS_REGULAR_EXPRESSION "^path,row,seed,.*\nline,map_refined,1,")
 endif()

@@ -80,7 +80,7 @@ struct Options {
   std::uint64_t first_seed = 1;
   std::vector<Row> rows = {Row::kPaper,         Row::kBestOnly,      Row::kRansac,
                            Row::kInverseDepth,  Row::kAutoKeyframes, Row::kMapRefined};
-  int frames = 0;      // 0: the simulator's default per path (circle 72, line 33)
+  int frames = 0;      // 0: all frames (circle 72, line 33); K: the first K of them
   int landmarks = 0;   // 0: the simulator's default per path (circle 50, line 100)
   int particles = 20;
   int init_gap = 1;
@@ -119,7 +119,7 @@ void Usage() {
   std::printf(
       "usage: rbslam_fig4 [--out DIR (fig4_out)] [--path circle|line|both (both)] [--seeds N (30)]\n"
       "                   [--first-seed S (1)] [--rows LIST (paper,best_only,ransac,inverse_depth,\n"
-      "                   auto_kf,map_refined; also full_grid, paper_cv)] [--frames K (sim default)]\n"
+      "                   auto_kf,map_refined; also full_grid, paper_cv)] [--frames K (all: first K)]\n"
       "                   [--landmarks N (sim default: circle 50, line 100)] [--particles N (20)]\n"
       "                   [--init-gap K (1)] [--every N (1)] [--outliers F (0.2)] [--sigma PX (0.5)]\n"
       "                   [--plot-seed S (first seed)] [--ransac-samples N (1000)] [--ransac-refine]\n"
@@ -857,7 +857,6 @@ int main(int argc, char** argv) {
     for (int si = 0; si < o.seeds; ++si) {
       const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(si);
       ms::SceneConfig sc = path == ms::PathKind::kCircle ? ms::SceneConfig::Circle() : ms::SceneConfig::Line();
-      if (o.frames > 0) sc.num_frames = static_cast<std::uint32_t>(o.frames);
       if (o.landmarks > 0) sc.num_landmarks = static_cast<std::uint32_t>(o.landmarks);
       sc.pixel_sigma_px = o.sigma;
       sc.outlier_fraction = o.outliers;
@@ -866,6 +865,11 @@ int main(int argc, char** argv) {
       if (!ms::MakeScene(sc, &scene).ok()) {
         std::fprintf(stderr, "bad scene configuration\n");
         return 2;
+      }
+      // --frames keeps the first K frames of the default scene (the simulator's num_frames
+      // would change the step between frames: 360°/K on the circle, 16 m/(K-1) on the line).
+      if (o.frames > 0 && static_cast<std::size_t>(o.frames) < scene.frames.size()) {
+        scene.frames.resize(static_cast<std::size_t>(o.frames));
       }
       const bool keep_plot = seed == plot_seed;
       for (std::size_t ri = 0; ri < o.rows.size(); ++ri) {
