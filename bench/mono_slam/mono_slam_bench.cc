@@ -312,11 +312,11 @@ const char* ProposalName(Proposal p) { return p == Proposal::kMotion ? "motion" 
 const char* LandmarkName(LandmarkUpdate l) { return l == LandmarkUpdate::kTriangulation ? "tri" : "invdepth"; }
 
 void PrintHeader() {
-  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s %6s\n",
-              "mode", "N", "H", "prop", "landmark", "outl", "ok", "lms", "search", "propose",
+  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s %6s\n",
+              "mode", "N", "H", "prop", "landmark", "outl", "ok", "lms", "hyp", "search", "propose",
               "resample", "landmarks", "filter", "total", "p95tot", "err");
-  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s %6s\n", "",
-              "", "", "", "", "[%]", "steps", "", "min/med ms", "min/med ms", "min/med ms",
+  std::printf("%-6s %3s %2s %-7s %-8s %4s %6s %4s %4s | %-13s %-13s %-13s %-13s %-13s %-13s %7s %6s\n", "",
+              "", "", "", "", "[%]", "steps", "", "", "min/med ms", "min/med ms", "min/med ms",
               "min/med ms", "min/med ms", "min/med ms", "ms", "m");
 }
 
@@ -325,6 +325,7 @@ void RunRow(const Spec& spec, float outliers, const SceneData& d, int reps) {
   int ok = 0, steps = 0, inits = 0;
   float err = -1.0f;
   double lms = 0;
+  double hyp = 0;
   int lms_n = 0;
   for (int r = 0; r < reps; ++r) {
     const RepResult res = spec.small ? RunOnce(g_small, spec, d) : RunOnce(g_host, spec, d);
@@ -342,6 +343,7 @@ void RunRow(const Spec& spec, float outliers, const SceneData& d, int reps) {
       t += m.total;
       all_totals.push_back(m.total);
       lms += m.map_landmarks;
+      hyp += m.hypotheses;
       ++lms_n;
     }
     const double n = static_cast<double>(res.ok.size());
@@ -368,9 +370,9 @@ void RunRow(const Spec& spec, float outliers, const SceneData& d, int reps) {
   char okbuf[16];
   std::snprintf(okbuf, sizeof(okbuf), "%d/%d%s", ok / std::max(1, reps), steps / std::max(1, reps),
                 inits > 0 ? "*" : "");
-  std::printf("%-6s %3d %2d %-7s %-8s %4.0f %6s %4.0f | %s %s %s %s %s %s %7.3f %6.3f\n", spec.mode,
+  std::printf("%-6s %3d %2d %-7s %-8s %4.0f %6s %4.0f %4.1f | %s %s %s %s %s %s %7.3f %6.3f\n", spec.mode,
               spec.particles, spec.H, ProposalName(spec.proposal), LandmarkName(spec.landmarks),
-              100.0f * outliers, okbuf, lms_n > 0 ? lms / lms_n : 0.0, cell(search), cell(propose),
+              100.0f * outliers, okbuf, lms_n > 0 ? lms / lms_n : 0.0, lms_n > 0 ? hyp / lms_n : 0.0, cell(search), cell(propose),
               cell(resample), cell(landmarks), cell(filter), cell(total), p95, err);
   std::fflush(stdout);
 }
@@ -455,7 +457,8 @@ int main(int argc, char** argv) {
 
   std::printf("\nper sequential key frame, thread CPU time; min/med over repetitions of the mean "
               "over the sequence; p95tot over all key frames; ok = successful steps per repetition; "
-              "lms = landmarks of the best particle (mean); * = some frames after frame 1 re-initialised "
+              "lms = landmarks of the best particle (mean); hyp = hypotheses used (mean; c2f/grid: "
+              "the search's, without the velocity component); * = some frames after frame 1 re-initialised "
               "(the search ran there: not counted as steps); err = the best particle's largest key-frame "
               "position error after aligning the first key frame and the first baseline (worst "
               "repetition; the path is a 7 m circle, 0.61 m per frame)\n");
