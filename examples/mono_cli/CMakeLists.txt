@@ -1,0 +1,59 @@
+# rbslam_mono: end-to-end monocular SLAM (frames -> FeatureTracker -> MonoSlam -> TUM trajectory,
+# PLY landmarks, SVG map, ATE/RPE against the ground truth). Hosted only; needs port_file.
+if(RBSLAM_BARE_METAL)
+  return()
+endif()
+# rbslam_mono_eval (examples/mono_eval, hosted) is configured after this folder: linked by name.
+if(NOT TARGET rbslam_port_file OR NOT EXISTS ${PROJECT_SOURCE_DIR}/examples/mono_eval/CMakeLists.txt)
+  message(STATUS "rbslam_mono skipped: needs rbslam::port_file and examples/mono_eval")
+  return()
+endif()
+
+# The target is rbslam_mono_cli (rbslam_mono is the two-view module's library); the program
+# is called rbslam_mono.
+add_executable(rbslam_mono_cli mono_main.cc)
+set_target_properties(rbslam_mono_cli PROPERTIES OUTPUT_NAME rbslam_mono)
+target_link_libraries(rbslam_mono_cli PRIVATE rbslam::core rbslam::port_file rbslam_mono_eval)
+if(TARGET rbslam_port_v4l2)
+  target_link_libraries(rbslam_mono_cli PRIVATE rbslam::port_v4l2)
+  target_compile_definitions(rbslam_mono_cli PRIVATE RBSLAM_MONO_HAVE_V4L2=1)
+endif()
+rbslam_relaxed(rbslam_mono_cli)
+
+if(RBSLAM_BUILD_TESTS)
+  # Each case runs the tool through two_view's check_cli.cmake: exit code + a regex on the output.
+  function(rbslam_mono_case name expect_rc regex)
+    add_test(NAME mono_cli_${name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_mono_cli>
+                     "-DARGS=${ARGN}" -DEXPECT_RC=${expect_rc} "-DREGEX=${regex}"
+                     -P ${PROJECT_SOURCE_DIR}/examples/two_view/check_cli.cmake)
+    set_tests_properties(mono_cli_${name} PROPERTIES TIMEOUT 60)
+  endfunction()
+  rbslam_mono_case(no_input 2 "give exactly one input")
+  rbslam_mono_case(bad_option 2 "unknown option '--frobnicate'"
+    --tsukuba /nonexistent --frobnicate)
+  rbslam_mono_case(bad_particles 2 "--particles needs an integer in 1\\.\\.64"
+    --tsukuba /nonexistent --particles 0)
+  rbslam_mono_case(missing_value 2 "--max-frames needs an integer"
+    --tsukuba /nonexistent --max-frames)
+  rbslam_mono_case(missing_intrinsics 2 "--fx, --fy, --cx and --cy are required"
+    --images /nonexistent --fx 300)
+  rbslam_mono_case(missing_folder 3 "cannot open Tsukuba folder '/nonexistent_rbslam_dir'"
+    --tsukuba /nonexistent_rbslam_dir --out ${CMAKE_CURRENT_BINARY_DIR}/missing)
+  rbslam_mono_case(missing_images 3 "cannot open image folder '/nonexistent_rbslam_dir'"
+    --images /nonexistent_rbslam_dir --fx 300 --fy 300 --cx 160 --cy 120)
+  # Real data (../shared/data): 40 frames of Tsukuba at 320x240.
+  set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba)
+  if(EXISTS ${_tsukuba}/frame_00000.jpg)
+    set(_out ${CMAKE_CURRENT_BINARY_DIR}/tsukuba_short)
+    add_test(NAME mono_cli_tsukuba_short
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_mono_cli>
+                     "-DARGS=--tsukuba;${_tsukuba};--half;--max-frames;40;--quiet;--out;${_out}"
+                     -DEXPECT_RC=0 "-DREGEX=frames 40 .*wrote "
+                     -DCHECK_FILE=${_out}/trajectory.txt
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
+    set_tests_properties(mono_cli_tsukuba_short PROPERTIES TIMEOUT 60)
+  else()
+    message(STATUS "rbslam_mono: ctest mono_cli_tsukuba_short skipped (no ${_tsukuba})")
+  endif()
+endif()

@@ -1,0 +1,22 @@
+# Runs EXE with ARGS (a ;-list) after removing CHECK_FILE, checks the exit code equals
+# EXPECT_RC, that stdout+stderr match REGEX and that CHECK_FILE was written with at least one
+# pose line.
+file(REMOVE ${CHECK_FILE})
+execute_process(COMMAND ${EXE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+message("${all}")
+if(NOT rc EQUAL EXPECT_RC)
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}")
+endif()
+if(NOT all MATCHES "${REGEX}")
+  message(FATAL_ERROR "output does not match '${REGEX}'")
+endif()
+if(NOT EXISTS ${CHECK_FILE})
+  message(FATAL_ERROR "${CHECK_FILE} was not written")
+endif()
+file(STRINGS ${CHECK_FILE} lines REGEX "^[0-9]")
+list(LENGTH lines n)
+if(n LESS 2)
+  message(FATAL_ERROR "${CHECK_FILE}: ${n} pose lines, expected at least 2")
+endif()
+message("${CHECK_FILE}: ${n} poses")
