@@ -57,6 +57,7 @@ Status MonoSlamCore::Init(const MonoSlamParams& params, const PinholeCamera<floa
 void MonoSlamCore::ReleaseAll() {
   storage_.pool->Reset();
   storage_.trajectories->Reset();
+  segment_parent_ = kNoNode;
   for (MonoParticle& p : storage_.particles) p = MonoParticle{};
   storage_.hypotheses->clear();
   particle_count_ = 0;
@@ -337,8 +338,15 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   }
   if (reinit_requested_ ||
       (has_map_ && telemetry_.failures >= static_cast<std::uint32_t>(params_.reinit_after_failures))) {
-    // New segment: keep the trajectory pool and the best pose, drop the map.
-    if (has_map_) segment_origin_ = storage_.particles[static_cast<std::size_t>(best_)].world_T_camera;
+    // New segment: drop the map, keep the best particle's trajectory (the new segment's first
+    // node continues it) and its last pose as the new origin.
+    if (has_map_) {
+      const MonoParticle& b = storage_.particles[static_cast<std::size_t>(best_)];
+      segment_origin_ = b.world_T_camera;
+      if (segment_parent_ != kNoNode) storage_.trajectories->Release(segment_parent_);
+      segment_parent_ = b.trajectory;
+      if (segment_parent_ != kNoNode) storage_.trajectories->Retain(segment_parent_);
+    }
     for (int i = 0; i < particle_count_; ++i) {
       MonoParticle& p = storage_.particles[static_cast<std::size_t>(i)];
       Span<LandmarkRef> t = table(i);
@@ -369,13 +377,8 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   Status s;
   if (telemetry_.matches < params_.min_matches) {
     s = Status::NotFound();
-    if (initialising) {
-      // Too few tracks survive since the reference: it moves to this frame.
-      StoreKeyframe();
-      keyframe_timestamp_ = timestamp_s;
-    }
   } else if (initialising) {
-    s = Initialise(timestamp_s);
+    s = Initialise(timestamp_s, external);
   } else {
     s = Step(timestamp_s, external);
   }
@@ -386,8 +389,16 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
     StoreKeyframe();
     keyframe_timestamp_ = timestamp_s;
     FinishTelemetry();
-  } else if (!initialising) {
+  } else {
     ++telemetry_.failures;
+    if (initialising && (telemetry_.matches < params_.min_matches ||
+                         telemetry_.failures >= static_cast<std::uint32_t>(params_.reinit_after_failures))) {
+      // Too few tracks survive since the reference, or the camera has moved on (e.g. turned
+      // out of the search region) without an initialisation: the reference moves to this frame.
+      StoreKeyframe();
+      keyframe_timestamp_ = timestamp_s;
+      telemetry_.failures = 0;
+    }
   }
   return s;
 }
@@ -412,7 +423,7 @@ void MonoSlamCore::RecordTrajectory(MonoParticle* p, double timestamp_s) {
   k.timestamp_s = timestamp_s;
   k.keyframe = keyframe_index_;
   k.frame = frame_index_ - 1;
-  k.segment = telemetry_.segments;
+  k.segment = segment_;
   const Result<TrajectoryNodeId> node = storage_.trajectories->Append(p->trajectory, k);
   if (node.ok()) {
     if (p->trajectory != kNoNode) storage_.trajectories->Release(p->trajectory);

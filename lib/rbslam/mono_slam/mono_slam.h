@@ -220,8 +220,9 @@ class MonoSlamCore {
                                         double timestamp_s,
                                         const So3f* gyro_previous_R_current = nullptr);
   /// As AddFrameBearings on a key frame, but with the caller's motion hypotheses between the
-  /// last key frame and this frame instead of the pose search (e.g. RANSAC's), best first.
-  /// The frame is always a key frame (the policy is not consulted).
+  /// last key frame and this frame instead of the pose search (e.g. RANSAC's), best first; also
+  /// for the initialisation. The frame is always a key frame (the policy is not consulted),
+  /// except the very first frame of a segment, which becomes the reference.
   [[nodiscard]] Status AddKeyframeWithHypotheses(Span<const BearingObservation> observations,
                                                  double timestamp_s,
                                                  Span<const mono::MotionHypothesis> hypotheses);
@@ -275,7 +276,9 @@ class MonoSlamCore {
   Vec2f Flow(std::int32_t m) const;
   int MatchWithKeyframe();
   void StoreKeyframe();
-  Status Initialise(double timestamp_s);
+  Status Initialise(double timestamp_s, Span<const mono::MotionHypothesis> external);
+  Status UseExternalHypotheses(Span<const mono::MotionHypothesis> external, bool initialising);
+  void KeepUsableHypotheses(bool initialising);
   void ShareParticles(int h, int n, std::int32_t* share) const;
   void InitialiseLandmarks(int i);
   bool CreateTwoViewLandmark(int i, const Se3f& world_T_anchor, const Vec3f& q_anchor, int b,
@@ -330,6 +333,8 @@ class MonoSlamCore {
   std::uint32_t frames_since_keyframe_ = 0;
   std::uint32_t frame_index_ = 0;
   std::uint32_t keyframe_index_ = 0;
+  std::uint32_t segment_ = 0;      ///< map segment of the current map (0-based)
+  TrajectoryNodeId segment_parent_ = kNoNode;  ///< the last segment's best head, continued by the next
   Phase phase_ = Phase::kNoReference;
   bool initialized_ = false;
   bool has_map_ = false;

@@ -28,8 +28,26 @@ Status MonoSlamCore::RunSearch(bool initialising) {
     out.clear();
     return s;
   }
+  KeepUsableHypotheses(initialising);
+  return out.empty() ? Status::Degenerate() : Status::Ok();
+}
+
+Status MonoSlamCore::UseExternalHypotheses(Span<const mono::MotionHypothesis> external,
+                                          bool initialising) {
+  IVector<mono::MotionHypothesis>& out = *storage_.hypotheses;
+  out.clear();
+  for (std::size_t k = 0; k < external.size() && !out.full(); ++k) {
+    RBSLAM_TRY(out.push_back(external[k]));
+  }
+  KeepUsableHypotheses(initialising);
+  return out.empty() ? Status::Degenerate() : Status::Ok();
+}
+
+void MonoSlamCore::KeepUsableHypotheses(bool initialising) {
   // Keep what the motion model uses: at most max_hypotheses (1 for kBestOnly), and at
-  // initialisation only hypotheses with a translation (a pure rotation fixes no scale).
+  // initialisation only hypotheses with a translation (a pure rotation fixes no scale) that
+  // explain enough of the matches.
+  IVector<mono::MotionHypothesis>& out = *storage_.hypotheses;
   std::size_t keep = 0;
   const std::size_t limit = params_.motion_model == MotionModel::kBestOnly
                                 ? 1u
@@ -43,7 +61,6 @@ Status MonoSlamCore::RunSearch(bool initialising) {
     out[keep++] = out[k];
   }
   while (out.size() > keep) out.pop_back();
-  return out.empty() ? Status::Degenerate() : Status::Ok();
 }
 
 void MonoSlamCore::ShareParticles(int h, int n, std::int32_t* share) const {
@@ -82,8 +99,12 @@ void MonoSlamCore::ShareParticles(int h, int n, std::int32_t* share) const {
   }
 }
 
-Status MonoSlamCore::Initialise(double timestamp_s) {
-  RBSLAM_TRY(RunSearch(true));
+Status MonoSlamCore::Initialise(double timestamp_s, Span<const mono::MotionHypothesis> external) {
+  if (external.empty()) {
+    RBSLAM_TRY(RunSearch(true));
+  } else {
+    RBSLAM_TRY(UseExternalHypotheses(external, true));
+  }
   const IVector<mono::MotionHypothesis>& hyps = *storage_.hypotheses;
   const int h = static_cast<int>(hyps.size());
   const int n = params_.particles;
@@ -95,9 +116,13 @@ Status MonoSlamCore::Initialise(double timestamp_s) {
   ref.timestamp_s = keyframe_timestamp_;
   ref.keyframe = keyframe_index_;
   ref.frame = keyframe_frame_;
-  ref.segment = telemetry_.segments;
-  const Result<TrajectoryNodeId> root = storage_.trajectories->Append(kNoNode, ref);
+  segment_ = telemetry_.segments;  // 0-based index of the segment this initialisation starts
+  ref.segment = segment_;
+  // The new segment continues the trajectory of the previous one's best particle.
+  const Result<TrajectoryNodeId> root = storage_.trajectories->Append(segment_parent_, ref);
   if (!root.ok()) ++telemetry_.trajectory_gaps;
+  if (segment_parent_ != kNoNode) storage_.trajectories->Release(segment_parent_);
+  segment_parent_ = kNoNode;
   particle_count_ = n;
   best_ = 0;
   ++keyframe_index_;

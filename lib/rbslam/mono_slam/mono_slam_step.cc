@@ -17,14 +17,7 @@ Status MonoSlamCore::Step(double timestamp_s, Span<const mono::MotionHypothesis>
   if (external.empty()) {
     RBSLAM_TRY(RunSearch(false));
   } else {
-    IVector<mono::MotionHypothesis>& out = *storage_.hypotheses;
-    out.clear();
-    const std::size_t limit = params_.motion_model == MotionModel::kBestOnly
-                                  ? 1u
-                                  : static_cast<std::size_t>(params_.max_hypotheses);
-    for (std::size_t k = 0; k < external.size() && k < limit; ++k) {
-      RBSLAM_TRY(out.push_back(external[k]));
-    }
+    RBSLAM_TRY(UseExternalHypotheses(external, false));
   }
   hypothesis_count_ = static_cast<std::int32_t>(storage_.hypotheses->size());
   const std::uint64_t t1 = Now();
