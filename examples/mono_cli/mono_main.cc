@@ -77,7 +77,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::string out = ".";
   int features = kFeatures;
-  float pixel_sigma = 0.5f;
+  float pixel_sigma = 1.0f;  // the filter's default is 0.5 px (simulation); see README
   float parallax = -1.0f;       // automatic key frames: parallax proxy [rad] (-1: default)
   float init_parallax = -1.0f;  // [rad]
   bool quiet = false;
@@ -116,7 +116,7 @@ void Usage(FILE* f) {
       "  --init-parallax R  automatic: parallax to initialise [rad] (default 0.04)\n"
       "  --particles N      1..64 (default 20)\n"
       "  --features N       tracker target, 8..64 (default 64)\n"
-      "  --pixel-sigma S    feature noise [px] (default 0.5)\n"
+      "  --pixel-sigma S    feature noise [px] (default 1.0; the filter's own default 0.5)\n"
       "  --full-grid        full rotation grid (default coarse-to-fine)\n"
       "  --seed S           filter seed (default 1)\n"
       "  --out DIR          output folder (default .; created if missing)\n"
@@ -791,8 +791,8 @@ int main(int argc, char** argv) {
     po.side_axes[0] = 2;
     po.side_axes[1] = 1;
     po.side_flip[1] = true;
-    po.top_name = "top view (x, z)";
-    po.side_name = "side view (z, -y)";
+    po.top_name = "top view";
+    po.side_name = "side view";
   }
   mono_eval::Sim3 S;  // estimate -> plot frame
   bool aligned = false;
@@ -826,28 +826,24 @@ int main(int argc, char** argv) {
     } else {
       std::printf("ATE: not computed (%s)\n", err.c_str());
     }
-    if (segments_in_path > 1) {  // each segment has its own scale: the longest one alone
-      std::size_t best_begin = 0, best_len = 0;
+    if (segments_in_path > 1) {  // each segment has its own scale: each one alone
       for (std::size_t b = 0; b < kfs.size();) {
         std::size_t e = b + 1;
         while (e < kfs.size() && kfs[e].segment == kfs[b].segment) ++e;
-        if (e - b > best_len) {
-          best_len = e - b;
-          best_begin = b;
+        std::vector<mono_eval::StampedPose> seg(est.begin() + static_cast<long>(b),
+                                                est.begin() + static_cast<long>(e));
+        mono_eval::EvalResult sr;
+        std::string serr;
+        if (mono_eval::Evaluate(gt, seg, eo, &sr, &serr).ok()) {
+          std::printf("  segment %u alone (%zu key frames, frames %u..%u): ATE rmse %.2f cm = "
+                      "%.2f %% of its %.3f m path\n",
+                      kfs[b].segment, sr.ate.count, kfs[b].frame, kfs[e - 1].frame,
+                      100 * sr.ate.rmse_m, sr.ate.rmse_percent, sr.ate.path_length_m);
+        } else {
+          std::printf("  segment %u (frames %u..%u): ATE not computed (%s)\n", kfs[b].segment,
+                      kfs[b].frame, kfs[e - 1].frame, serr.c_str());
         }
         b = e;
-      }
-      std::vector<mono_eval::StampedPose> seg(est.begin() + static_cast<long>(best_begin),
-                                              est.begin() + static_cast<long>(best_begin + best_len));
-      mono_eval::EvalResult sr;
-      std::string serr;
-      if (mono_eval::Evaluate(gt, seg, eo, &sr, &serr).ok()) {
-        std::printf("ATE of the longest segment alone (%zu key frames, frames %u..%u): rmse %.2f "
-                    "cm = %.2f %% of its %.3f m path\n",
-                    sr.ate.count, kfs[best_begin].frame, kfs[best_begin + best_len - 1].frame,
-                    100 * sr.ate.rmse_m, sr.ate.rmse_percent, sr.ate.path_length_m);
-      } else {
-        std::printf("ATE of the longest segment: not computed (%s)\n", serr.c_str());
       }
     }
   } else {
