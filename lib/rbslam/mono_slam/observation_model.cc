@@ -65,6 +65,8 @@ bool EvaluateObservation(const Vec2f& innovation, const Mat2f& S, const Observat
     lr = log_n;
   } else if (log_n > 30.0f) {
     lr = std::log1p(-eps) + log_n;  // ε negligible against (1-ε) N/u
+  } else if (log_n < -60.0f) {
+    lr = std::log(eps);  // N/u negligible against ε (and exp's slow underflow path avoided)
   } else {
     lr = std::log(eps + (1.0f - eps) * std::exp(log_n));
   }

@@ -31,7 +31,7 @@ struct ScaleParams {
   float sigma = 0.5f / 300.0f;  ///< σ of a normalised coordinate [-]
   float gate_mahalanobis2 = 9.21f;  ///< χ²(2) 99 %: residuals beyond are not used [-]
   std::int32_t min_landmarks = 3;   ///< fewer inliers → NotFound [-]
-  std::int32_t iterations = 4;      ///< Gauss-Newton iterations [-]
+  std::int32_t iterations = 2;      ///< Gauss-Newton iterations (1-D; the median start is close) [-]
 };
 
 struct ScaleEstimate {

@@ -69,9 +69,7 @@ Status TriangulateTwoView(const Se3f& world_T_a, const Vec3f& q_a, const Se3f& w
   const Mat3f cov = chol.Inverse();
   out->world_p = p;
   out->covariance = (params.sigma * params.sigma) * cov;
-  const Vec3f v_a = (p - c_a).normalized();
-  const Vec3f v_b = (p - c_b).normalized();
-  out->parallax_rad = std::acos(std::fmin(1.0f, std::fmax(-1.0f, v_a.dot(v_b))));
+  out->cos_parallax = (p - c_a).normalized().dot((p - c_b).normalized());
   out->rms_error = std::sqrt(0.25f * (r_a.squaredNorm() + r_b.squaredNorm()));
   return Status::Ok();
 }

@@ -18,7 +18,7 @@ namespace rbslam::mono_slam {
 struct Triangulation {
   Vec3f world_p = Vec3f::Zero();   ///< the point [scale units]
   Mat3f covariance = Mat3f::Zero();  ///< Σ_m [units²]
-  float parallax_rad = 0.0f;       ///< angle between the two rays at the point [rad]
+  float cos_parallax = 1.0f;       ///< cosine of the angle between the two rays at the point [-]
   float rms_error = 0.0f;          ///< RMS reprojection error over both views [normalised]
 };
 
@@ -26,7 +26,7 @@ struct Triangulation {
 struct TriangulationParams {
   float min_parallax_rad = 0.0175f;  ///< rays closer than this (1°) → Degenerate [rad]
   float sigma = 0.5f / 300.0f;       ///< σ of one normalised coordinate [-]
-  int iterations = 3;                ///< Gauss-Newton iterations [-]
+  int iterations = 2;                ///< Gauss-Newton iterations (the mid-point start is close) [-]
 };
 
 /// Degenerate: parallax below min_parallax_rad or parallel rays; NotFound: the point is not in
