@@ -863,11 +863,34 @@ int main(int argc, char** argv) {
   plot.paths.push_back(ep);
   mono_eval::PlotPoints lp;
   const Mat3d sr = S.scale * S.rotation;
-  for (const LandmarkPoint& l : lms) {
-    lp.positions.push_back(S * l.world_p.cast<double>());
-    lp.covariances.push_back(sr * l.covariance.Full().cast<double>() * sr.transpose());
+  // The plot leaves out far outliers (beyond 3x the median distance from the key frames'
+  // centroid) so that they do not shrink the picture; landmarks.ply keeps every landmark.
+  Vec3d centroid = Vec3d::Zero();
+  for (const Vec3d& p : ep.positions) centroid += p;
+  if (!ep.positions.empty()) centroid /= static_cast<double>(ep.positions.size());
+  std::vector<double> dist;
+  for (const LandmarkPoint& l : lms) dist.push_back((S * l.world_p.cast<double>() - centroid).norm());
+  double limit = 1e300;
+  if (!dist.empty()) {
+    std::vector<double> sorted = dist;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
+                     sorted.end());
+    limit = 3.0 * sorted[sorted.size() / 2];
+  }
+  std::size_t left_out = 0;
+  for (std::size_t k = 0; k < lms.size(); ++k) {
+    if (!(dist[k] <= limit)) {
+      ++left_out;
+      continue;
+    }
+    lp.positions.push_back(S * lms[k].world_p.cast<double>());
+    lp.covariances.push_back(sr * lms[k].covariance.Full().cast<double>() * sr.transpose());
   }
   lp.label = "landmarks (best particle)";
+  if (left_out > 0) {
+    plot.captions.push_back(std::to_string(left_out) +
+                            " far landmarks (> 3x the median distance) not drawn");
+  }
   lp.radius_px = 1.5;
   if (!lp.positions.empty()) plot.points.push_back(lp);
   std::string err;
