@@ -80,6 +80,7 @@ struct Options {
   float pixel_sigma = 1.0f;  // the filter's default is 0.5 px (simulation); see README
   float parallax = -1.0f;       // automatic key frames: parallax proxy [rad] (-1: default)
   float init_parallax = -1.0f;  // [rad]
+  float min_inlier_fraction = -1.0f;  // map-consistency check (-1: the filter's default)
   bool quiet = false;
 };
 
@@ -118,6 +119,8 @@ void Usage(FILE* f) {
       "  --features N       tracker target, 8..64 (default 64)\n"
       "  --pixel-sigma S    feature noise [px] (default 1.0; the filter's own default 0.5)\n"
       "  --full-grid        full rotation grid (default coarse-to-fine)\n"
+      "  --min-inlier-fraction F  map-consistency check: a key frame fails when its best\n"
+      "                     candidate has fewer landmarks in the gate (default 0.3; 0 = off)\n"
       "  --seed S           filter seed (default 1)\n"
       "  --out DIR          output folder (default .; created if missing)\n"
       "  --quiet            no progress lines\n"
@@ -248,6 +251,9 @@ int ParseArgs(int argc, char** argv, Options* o) {
     } else if (std::strcmp(a, "--parallax") == 0) {
       if (!number(&d, nullptr) || !(d > 0) || d > 1) return bad(" needs a number in (0, 1]", a);
       o->parallax = static_cast<float>(d);
+    } else if (std::strcmp(a, "--min-inlier-fraction") == 0) {
+      if (!number(&d, nullptr) || !(d >= 0) || d > 1) return bad(" needs a number in [0, 1]", a);
+      o->min_inlier_fraction = static_cast<float>(d);
     } else if (std::strcmp(a, "--init-parallax") == 0) {
       if (!number(&d, nullptr) || !(d > 0) || d > 1) return bad(" needs a number in (0, 1]", a);
       o->init_parallax = static_cast<float>(d);
@@ -578,6 +584,7 @@ int main(int argc, char** argv) {
   }
   if (o.parallax > 0) mp.keyframes.parallax_rad = o.parallax;
   if (o.init_parallax > 0) mp.keyframes.init_parallax_rad = o.init_parallax;
+  if (o.min_inlier_fraction >= 0) mp.min_landmark_inlier_fraction = o.min_inlier_fraction;
   {
     const Status s = g_slam.Init(mp, cam);
     if (!s.ok()) {
