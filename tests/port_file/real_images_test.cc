@@ -24,15 +24,7 @@ using namespace rbslam::test;
 
 namespace {
 std::string DataFile(const char* rel) {
-  const char* env = std::getenv("RBSLAM_DATA_DIR");
-  const std::string candidates[] = {env ? std::string(env) : std::string(), "/work/shared/data",
-                                    "../shared/data", "../../shared/data", "../../../shared/data"};
-  for (const std::string& dir : candidates) {
-    if (dir.empty()) continue;
-    const std::string p = dir + "/" + rel;
-    if (::access(p.c_str(), R_OK) == 0) return p;
-  }
-  return std::string();
+  return rbslam::test::SharedDataPath(rel);
 }
 }  // namespace
 

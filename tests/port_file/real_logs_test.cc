@@ -9,21 +9,14 @@
 #include <string>
 
 #include "rbslam/port_file/log_scan_stream.h"
+#include "test_files.h"
 
 using rbslam::Status;
 using namespace rbslam::port_file;
 
 namespace {
 std::string DataPath(const char* rel) {
-  const char* env = std::getenv("RBSLAM_DATA_DIR");
-  const std::string candidates[] = {env ? std::string(env) : std::string(), "/work/shared/data",
-                                    "../shared/data", "../../shared/data", "../../../shared/data"};
-  for (const std::string& dir : candidates) {
-    if (dir.empty()) continue;
-    const std::string p = dir + "/" + rel;
-    if (::access(p.c_str(), R_OK) == 0) return p;
-  }
-  return std::string();
+  return rbslam::test::SharedDataPath(rel);
 }
 
 /// Scans in a log, or -1 when the file is absent.

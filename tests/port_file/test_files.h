@@ -8,7 +8,23 @@
 #include <cstring>
 #include <string>
 
+#include <unistd.h>
+
 namespace rbslam::test {
+
+/// `rel` under the shared data folder (RBSLAM_DATA_DIR, else ../shared/data seen from the
+/// source or build tree), or "" when it is not there (the caller skips with a message).
+inline std::string SharedDataPath(const char* rel) {
+  const char* env = std::getenv("RBSLAM_DATA_DIR");
+  const std::string candidates[] = {env ? std::string(env) : std::string(), "/work/shared/data",
+                                    "../shared/data", "../../shared/data", "../../../shared/data"};
+  for (const std::string& dir : candidates) {
+    if (dir.empty()) continue;
+    const std::string p = dir + "/" + rel;
+    if (::access(p.c_str(), R_OK) == 0) return p;
+  }
+  return std::string();
+}
 
 inline std::string TempPath(const char* name) {
   const char* dir = std::getenv("TMPDIR");

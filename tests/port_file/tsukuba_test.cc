@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "test_files.h"
 #include "rbslam/port_file/image_reader.h"
 #include "rbslam/port_file/tsukuba_source.h"
 
@@ -30,15 +31,8 @@ using namespace rbslam::port_file;
 namespace {
 
 std::string DataDir(const char* rel) {
-  const char* env = std::getenv("RBSLAM_DATA_DIR");
-  const std::string candidates[] = {env ? std::string(env) : std::string(), "/work/shared/data",
-                                    "../shared/data", "../../shared/data", "../../../shared/data"};
-  for (const std::string& dir : candidates) {
-    if (dir.empty()) continue;
-    const std::string p = dir + "/" + rel;
-    if (::access((p + "/frame_00000.jpg").c_str(), R_OK) == 0) return p;
-  }
-  return std::string();
+  const std::string frame = rbslam::test::SharedDataPath((std::string(rel) + "/frame_00000.jpg").c_str());
+  return frame.empty() ? std::string() : frame.substr(0, frame.size() - std::string("/frame_00000.jpg").size());
 }
 
 /// A grey image owned by the test.
