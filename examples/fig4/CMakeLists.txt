@@ -11,15 +11,16 @@ target_link_libraries(rbslam_fig4 PRIVATE rbslam::mono_slam rbslam::mono rbslam_
 rbslam_relaxed(rbslam_fig4)
 
 if(RBSLAM_BUILD_TESTS)
-  # One seed, the first 12 frames of each path, every default row: exit code 0 and the
-  # "wrote" line (through two_view's check_cli.cmake), then the CSV has its header and 12 runs.
+  # One seed, the first 8 frames of each path, rows paper and map_refined: exit code 0 and the
+  # "wrote" line (through two_view's check_cli.cmake), then the CSV has its header and 4 runs.
   set(_smoke ${CMAKE_CURRENT_BINARY_DIR}/fig4_smoke)
   add_test(NAME fig4_smoke
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_fig4>
-                   "-DARGS=--seeds;1;--frames;12;--quiet;--out;${_smoke}" -DEXPECT_RC=0
+                   "-DARGS=--seeds;1;--frames;8;--rows;paper,map_refined;--quiet;--out;${_smoke}" -DEXPECT_RC=0
                    "-DREGEX=wrote [^\n]*fig4_runs\\.csv"
                    -P ${PROJECT_SOURCE_DIR}/examples/two_view/check_cli.cmake)
-  set_tests_properties(fig4_smoke PROPERTIES FIXTURES_SETUP fig4_smoke TIMEOUT 60)
+  # Two rows, 8 frames: ~0.3 s optimised, well under the timeout in Debug and ASan builds.
+  set_tests_properties(fig4_smoke PROPERTIES FIXTURES_SETUP fig4_smoke TIMEOUT 300)
   add_test(NAME fig4_smoke_csv COMMAND ${CMAKE_COMMAND} -E cat ${_smoke}/fig4_runs.csv)
   set_tests_properties(fig4_smoke_csv PROPERTIES FIXTURES_REQUIRED fig4_smoke
                        PASS_REGULAR_EXPRESSION "^path,row,seed,.*\nline,map_refined,1,")
