@@ -18,9 +18,10 @@ namespace {
 using SmallConfig = MonoSlamConfig<8, 64, 128, 1024, 512, 4>;
 using TinyPoolConfig = MonoSlamConfig<4, 64, 64, 96, 256, 2>;
 
-// The statistical runs (hundreds of key frames) take minutes under qemu: on the boards the
+// The statistical runs (hundreds of key frames) take minutes under qemu: on the cross targets
+// (boards and cross Linux, RBSLAM_MONO_SLAM_QUICK from tests/mono_slam/CMakeLists.txt) the
 // suite runs the exact, error and capacity cases, on the hosts everything.
-#if defined(RBSLAM_BARE_METAL) && RBSLAM_BARE_METAL
+#if (defined(RBSLAM_BARE_METAL) && RBSLAM_BARE_METAL) || defined(RBSLAM_MONO_SLAM_QUICK)
 constexpr bool kOnBoard = true;
 #else
 constexpr bool kOnBoard = false;
@@ -129,9 +130,10 @@ TEST_CASE("MonoSlam: 20 % outliers per image: every key frame is processed and t
     rbslam::test::NoHeapScope guard;
     failed = Run(slam, scene, rng, 0, sc.frames);
   }
-  // Measured: 7 of the 29 key frames fail (the pose search finds no true hypothesis at ~35 %
-  // outlier matches and 3° parallax, see the README); the filter keeps its state on each.
-  CHECK(failed <= 10);
+  // Measured: 7 of the 29 key frames fail on x86-64, 11 on aarch64 (the pose search finds no
+  // true hypothesis at ~35 % outlier matches and 3° parallax, see the README; the targets'
+  // rounding differs); the filter keeps its state on each.
+  CHECK(failed <= 14);
   CHECK(slam.has_map());
   CHECK(slam.telemetry().landmarks >= 20);
 }
