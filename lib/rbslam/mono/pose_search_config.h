@@ -104,7 +104,7 @@ struct CoarseToFineConfig {
   /// Step-3 threshold h1 on the last level's cells, [0, 1) (0: PoseSearchConfig::h1) [-].
   float final_h1 = 0.5f;
 
-  /// Session 2's default: the 4° lattice (3 levels), best cells by score alone. At most 1,448
+  /// The earlier default: the 4° lattice (3 levels), best cells by score alone. At most 1,448
   /// rotations on ±10°; up to ~10 points below the full grid's best refined at σ = 0.
   static CoarseToFineConfig Balanced() {
     CoarseToFineConfig c;

@@ -363,7 +363,7 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
     telemetry_.initialised = false;
   }
   if (phase_ == Phase::kNoReference) {
-    if (telemetry_.segments > 0) ++keyframe_index_;  // a new segment's reference key frame
+    if (telemetry_.segments > 0) ++keyframe_index_;  // the reference key frame of a later segment
     StoreKeyframe();
     keyframe_timestamp_ = timestamp_s;
     phase_ = Phase::kInitialising;

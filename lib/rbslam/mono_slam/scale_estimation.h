@@ -23,7 +23,7 @@ namespace rbslam::mono_slam {
 struct MapObservation {
   Vec3f world_p = Vec3f::Zero();  ///< landmark position [units]
   SymMat3f covariance;            ///< its covariance [units²]
-  Vec2f z = Vec2f::Zero();        ///< normalised measurement in the new image [-]
+  Vec2f z = Vec2f::Zero();        ///< normalised measurement in the current image [-]
 };
 
 /// Parameters. Size: 16 bytes.
