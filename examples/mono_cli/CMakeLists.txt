@@ -11,7 +11,7 @@ endif()
 
 # The target is rbslam_mono_cli (rbslam_mono is the two-view module's library); the program
 # is called rbslam_mono.
-add_executable(rbslam_mono_cli mono_main.cc)
+add_executable(rbslam_mono_cli mono_main.cc mono_options.cc mono_input.cc mono_output.cc mono_cli.h)
 set_target_properties(rbslam_mono_cli PROPERTIES OUTPUT_NAME rbslam_mono)
 target_link_libraries(rbslam_mono_cli PRIVATE rbslam::core rbslam::port_file rbslam_mono_eval)
 if(TARGET rbslam_port_v4l2)

@@ -11,6 +11,7 @@ rbslam_add_module(mono_slam SOURCES
   mono_slam.h
   mono_slam_init.cc
   mono_slam_landmarks.cc
+  mono_slam_localise.cc
   mono_slam_params.cc
   mono_slam_params.h
   mono_slam_step.cc
@@ -18,6 +19,8 @@ rbslam_add_module(mono_slam SOURCES
   motion_proposal.h
   observation_model.cc
   observation_model.h
+  ransac_hypotheses.cc
+  ransac_hypotheses.h
   scale_estimation.cc
   scale_estimation.h
   triangulation.cc

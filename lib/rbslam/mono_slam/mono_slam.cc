@@ -18,7 +18,7 @@ bool FiniteRotation(const So3f& r) {
 }  // namespace
 
 MonoSlamCore::MonoSlamCore(const MonoSlamStorage& storage, PoseSearchRunner* search)
-    : storage_(storage), search_(search) {
+    : storage_(storage), search_(search), builtin_search_(search) {
   RBSLAM_ASSERT(storage.pool != nullptr && storage.trajectories != nullptr && search != nullptr);
   RBSLAM_ASSERT(storage.q1.size() == 64 && storage.q2.size() == 64 && storage.q_frame.size() == 64);
 }
@@ -47,6 +47,9 @@ Status MonoSlamCore::Init(const MonoSlamParams& params, const PinholeCamera<floa
   rng_.Seed(params.seed);
   telemetry_ = MonoSlamTelemetry{};
   segment_origin_ = Se3f();
+  frame_pose_ = Se3f();
+  frame_velocity_ = Se3f();
+  frame_localised_previous_ = false;
   frame_index_ = 0;
   keyframe_index_ = 0;
   phase_ = Phase::kNoReference;
@@ -97,6 +100,33 @@ int MonoSlamCore::CopyTrajectory(int i, Span<KeyframePoint> out) const {
 
 int MonoSlamCore::TrajectoryLength(int i) const {
   return storage_.trajectories->Length(particle(i).trajectory);
+}
+
+TrajectoryNodeId MonoSlamCore::BestTrajectoryHead() const {
+  if (has_map_) return storage_.particles[static_cast<std::size_t>(best_)].trajectory;
+  return segment_parent_;  // re-initialising: the previous segment's best head (or none)
+}
+
+int MonoSlamCore::CopyBestTrajectory(Span<KeyframePoint> out) const {
+  const TrajectoryNodeId head = BestTrajectoryHead();
+  return head == kNoNode ? 0 : storage_.trajectories->Copy(head, out);
+}
+
+int MonoSlamCore::BestTrajectoryLength() const {
+  const TrajectoryNodeId head = BestTrajectoryHead();
+  return head == kNoNode ? 0 : storage_.trajectories->Length(head);
+}
+
+const char* FailureStageName(FailureStage stage) {
+  switch (stage) {
+    case FailureStage::kNone: return "none";
+    case FailureStage::kTooFewMatches: return "too_few_matches";
+    case FailureStage::kSearch: return "search";
+    case FailureStage::kNoUsableHypothesis: return "no_usable_hypothesis";
+    case FailureStage::kMapInconsistent: return "map_inconsistent";
+    case FailureStage::kResampling: return "resampling";
+  }
+  return "unknown";
 }
 
 int MonoSlamCore::CopyLandmarks(int i, Span<LandmarkPoint> out) const {
@@ -331,6 +361,8 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   ++frame_index_;
   ++frames_since_keyframe_;
   telemetry_.keyframe = false;
+  telemetry_.frame_localised = false;
+  telemetry_.frame_inliers = 0;
   if (gyro != nullptr) {
     gyro_since_keyframe_ = gyro_since_keyframe_ * (*gyro);
   } else {
@@ -357,6 +389,8 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
     }
     has_map_ = false;
     particle_count_ = 0;
+    frame_velocity_ = Se3f();
+    frame_localised_previous_ = false;
     phase_ = Phase::kNoReference;
     reinit_requested_ = false;
     telemetry_.failures = 0;
@@ -368,14 +402,25 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
     keyframe_timestamp_ = timestamp_s;
     phase_ = Phase::kInitialising;
     telemetry_.last_status = Status::Ok();
+    telemetry_.failure_stage = FailureStage::kNone;
+    // The reference key frame: the world origin, or where the last segment's best particle was.
+    frame_pose_ = segment_origin_;
+    frame_velocity_ = Se3f();
+    frame_localised_previous_ = false;
+    telemetry_.frame_localised = true;
     return Status::Ok();
   }
   const bool initialising = phase_ == Phase::kInitialising;
   telemetry_.matches = MatchWithKeyframe();
-  if (!force_keyframe && !IsKeyframe(initialising)) return Status::Ok();
+  if (!force_keyframe && !IsKeyframe(initialising)) {
+    LocaliseFrame();
+    return Status::Ok();
+  }
   telemetry_.keyframe = true;
+  telemetry_.failure_stage = FailureStage::kNone;
   Status s;
   if (telemetry_.matches < params_.min_matches) {
+    telemetry_.failure_stage = FailureStage::kTooFewMatches;
     s = Status::NotFound();
   } else if (initialising) {
     s = Initialise(timestamp_s, external);
@@ -389,7 +434,9 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
     StoreKeyframe();
     keyframe_timestamp_ = timestamp_s;
     FinishTelemetry();
+    KeyframeLocalised();
   } else {
+    LocaliseFrame();  // the filter is unchanged: the frame may still be localised in its map
     ++telemetry_.failures;
     if (initialising && (telemetry_.matches < params_.min_matches ||
                          telemetry_.failures >= static_cast<std::uint32_t>(params_.reinit_after_failures))) {

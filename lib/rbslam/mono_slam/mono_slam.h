@@ -114,11 +114,27 @@ struct LandmarkPoint {
   LandmarkState state = LandmarkState::kTriangulated;  ///< kTriangulated or kInverseDepth [-]
 };
 
-/// What the last AddFrame did. Size: ≤ 128 bytes.
+/// Where a key frame failed (MonoSlamTelemetry::failure_stage).
+enum class FailureStage : std::uint8_t {
+  kNone = 0,             ///< the last key frame succeeded (or none was attempted yet)
+  kTooFewMatches = 1,    ///< fewer than min_matches tracks common with the last key frame
+  kSearch = 2,           ///< the pose search found no hypothesis (NotFound / Degenerate)
+  kNoUsableHypothesis = 3,  ///< hypotheses found, none usable (initialisation inlier share, pure rotation)
+  kMapInconsistent = 4,  ///< the best candidate explains too few landmarks (the map check)
+  kResampling = 5,       ///< no finite candidate weight
+};
+/// A short name ("none", "too_few_matches", "search", "no_usable_hypothesis",
+/// "map_inconsistent", "resampling").
+const char* FailureStageName(FailureStage stage);
+
+/// What the last AddFrame did. Size: ≤ 136 bytes.
 struct MonoSlamTelemetry {
   bool keyframe = false;            ///< the last frame was processed as a key frame [-]
   bool initialised = false;         ///< a map exists [-]
+  bool frame_localised = false;     ///< the last frame has a pose (frame_pose()) [-]
+  FailureStage failure_stage = FailureStage::kNone;  ///< of the last key frame [-]
   Status last_status;               ///< of the last key frame [-]
+  std::int32_t frame_inliers = 0;   ///< landmarks inside the gate at the frame's pose [-]
   std::uint32_t frames = 0;         ///< AddFrame calls accepted [-]
   std::uint32_t keyframes = 0;      ///< key frames processed successfully [-]
   std::uint32_t segments = 0;       ///< map segments started (initialisations) [-]
@@ -142,6 +158,7 @@ struct MonoSlamTelemetry {
   std::uint64_t time_resample_ns = 0;   ///< resampling and the table copies
   std::uint64_t time_landmarks_ns = 0;  ///< landmark update of every particle
 };
+static_assert(sizeof(MonoSlamTelemetry) <= 136, "MonoSlamTelemetry budget: 136 bytes");
 
 /// One particle.
 struct MonoParticle {
@@ -231,6 +248,9 @@ class MonoSlamCore {
   /// A monotonic clock [ns] (e.g. a cycle counter scaled on a board) for the per-part times in
   /// the telemetry; nullptr (default) turns the timing off.
   void SetClock(std::uint64_t (*clock_ns)()) { clock_ns_ = clock_ns; }
+  /// Replaces the source of the motion hypotheses (e.g. RansacHypotheses, ransac_hypotheses.h;
+  /// the object must outlive its use); nullptr restores the built-in pose search.
+  void SetPoseSearch(PoseSearchRunner* runner) { search_ = runner != nullptr ? runner : builtin_search_; }
 
   [[nodiscard]] bool initialized() const { return initialized_; }
   [[nodiscard]] bool has_map() const { return has_map_; }
@@ -245,6 +265,14 @@ class MonoSlamCore {
   /// Particle i's key frames oldest-first (the newest out.size() if longer). Returns the count.
   int CopyTrajectory(int i, Span<KeyframePoint> out) const;
   [[nodiscard]] int TrajectoryLength(int i) const;
+  /// The best particle's key frames; also while the filter re-initialises after a loss (no
+  /// particles then): the previous segment's best trajectory, which the next segment continues.
+  int CopyBestTrajectory(Span<KeyframePoint> out) const;
+  [[nodiscard]] int BestTrajectoryLength() const;
+  /// The pose of the last frame (camera-to-world) when telemetry().frame_localised: at a key
+  /// frame the best particle's, between key frames from the best particle's landmarks
+  /// (MonoSlamParams::localisation).
+  [[nodiscard]] const Se3f& frame_pose() const { return frame_pose_; }
   /// Particle i's landmarks with a position (candidates left out). Returns the count written.
   int CopyLandmarks(int i, Span<LandmarkPoint> out) const;
   [[nodiscard]] const SharedPoolBase& landmark_pool() const { return *storage_.pool; }
@@ -306,11 +334,15 @@ class MonoSlamCore {
   std::uint16_t ReleaseEntry(int i, int entry);
   bool UsableForScale(const Landmark& lm, const Se3f& world_T_camera) const;
   void RecordTrajectory(MonoParticle* p, double timestamp_s);
+  TrajectoryNodeId BestTrajectoryHead() const;
+  void LocaliseFrame();
+  void KeyframeLocalised();
   void FinishTelemetry();
   std::uint64_t Now() const { return clock_ns_ != nullptr ? clock_ns_() : 0u; }
 
   MonoSlamStorage storage_;
   PoseSearchRunner* search_;
+  PoseSearchRunner* builtin_search_;
   std::uint64_t (*clock_ns_)() = nullptr;
   MonoSlamParams params_;
   PinholeCamera<float> camera_;
@@ -319,6 +351,8 @@ class MonoSlamCore {
   mono::MotionHypothesis velocity_hypothesis_;  ///< scratch: the constant-velocity component
   Pcg32 rng_;
   Se3f segment_origin_;            ///< world pose of the current segment's first key frame
+  Se3f frame_pose_;                ///< world_T_camera of the last localised frame
+  Se3f frame_velocity_;            ///< previous frame_T_frame of the last two localised frames
   So3f gyro_since_keyframe_;       ///< integrated gyro since the last key frame
   double keyframe_timestamp_ = 0.0;
   std::uint32_t keyframe_frame_ = 0;  ///< AddFrame index of the last key frame
@@ -340,6 +374,7 @@ class MonoSlamCore {
   bool has_map_ = false;
   bool gyro_valid_ = false;
   bool reinit_requested_ = false;
+  bool frame_localised_previous_ = false;  ///< the last frame had a pose (frame_velocity_ valid)
 };
 static_assert(sizeof(MonoSlamCore) <= 1792, "MonoSlamCore budget: 1.75 KB (storage lives outside)");
 

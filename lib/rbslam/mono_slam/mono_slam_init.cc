@@ -26,10 +26,13 @@ Status MonoSlamCore::RunSearch(bool initialising) {
   telemetry_.rotations_scored = rotations;
   if (!s.ok()) {
     out.clear();
+    telemetry_.failure_stage = FailureStage::kSearch;
     return s;
   }
   KeepUsableHypotheses(initialising);
-  return out.empty() ? Status::Degenerate() : Status::Ok();
+  if (!out.empty()) return Status::Ok();
+  telemetry_.failure_stage = FailureStage::kNoUsableHypothesis;
+  return Status::Degenerate();
 }
 
 Status MonoSlamCore::UseExternalHypotheses(Span<const mono::MotionHypothesis> external,
@@ -40,7 +43,9 @@ Status MonoSlamCore::UseExternalHypotheses(Span<const mono::MotionHypothesis> ex
     RBSLAM_TRY(out.push_back(external[k]));
   }
   KeepUsableHypotheses(initialising);
-  return out.empty() ? Status::Degenerate() : Status::Ok();
+  if (!out.empty()) return Status::Ok();
+  telemetry_.failure_stage = FailureStage::kNoUsableHypothesis;
+  return Status::Degenerate();
 }
 
 void MonoSlamCore::KeepUsableHypotheses(bool initialising) {

@@ -43,6 +43,12 @@ Status MonoSlamParams::Validate() const {
       reinit_after_failures < 1 || reinit_after_failures > 100000) {
     return Status::InvalidArgument();
   }
+  const FrameLocalisation& fl = localisation;
+  if (fl.min_landmarks < 3 || fl.min_landmarks > 4096 || fl.iterations < 1 ||
+      fl.iterations > 20 || !InRange(fl.min_inlier_fraction, 0.0f, 1.0f) ||
+      !InRange(fl.prior_rotation_rad, 1e-4f, 1.0f) || !InRange(fl.prior_translation, 1e-3f, 100.0f)) {
+    return Status::InvalidArgument();
+  }
   return Status::Ok();
 }
 

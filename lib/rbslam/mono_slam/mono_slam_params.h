@@ -1,6 +1,6 @@
 // Parameters of MonoSlam (Tomono, ICRA 2007, Sec. V). Defaults are the paper's where it gives
 // them (20 particles, the ±10° / 1° pose search) and documented choices elsewhere.
-// Size: MonoSlamParams ≤ 192 bytes (static_assert below).
+// Size: MonoSlamParams ≤ 256 bytes (static_assert below).
 #pragma once
 
 #include <cstdint>
@@ -64,6 +64,21 @@ struct KeyframePolicy {
   std::int32_t max_gap = 30;       ///< kAutomatic: a key frame at the latest after this many frames [frames]
 };
 
+/// Localisation of the frames between key frames (beyond the paper, which estimates key frames
+/// only): Gauss-Newton on the reprojection of the best particle's landmarks in view
+/// (map_refined_proposal.h) from the previous frame's pose at constant velocity, with a weak
+/// prior. The filter's state is not changed by it.
+struct FrameLocalisation {
+  bool enabled = true;              ///< [-]
+  std::int32_t min_landmarks = 6;   ///< fewer landmarks inside the gate → not localised [-]
+  float min_inlier_fraction = 0.5f;  ///< of the landmarks in view, inside the gate [-]
+  std::int32_t iterations = 6;      ///< Gauss-Newton iterations, 1..20 [-]
+  float prior_rotation_rad = 0.05f;  ///< σ per axis of the prior on the rotation [rad]
+  /// σ per axis of the prior on the translation, relative to the best particle's last key-frame
+  /// step length [-].
+  float prior_translation = 1.0f;
+};
+
 struct MonoSlamParams {
   std::int32_t particles = 20;       ///< N ≤ Config::kParticles (the paper: 20) [-]
   std::int32_t max_hypotheses = 8;   ///< hypotheses used per key frame ≤ Config::kMaxHypotheses [-]
@@ -115,6 +130,7 @@ struct MonoSlamParams {
   std::int32_t reinit_after_failures = 3;
   float search_half_range_deg = 10.0f;  ///< rotation search ±range per axis [deg]
   float search_step_deg = 1.0f;         ///< rotation grid step [deg]
+  FrameLocalisation localisation;       ///< frames between key frames [-]
   mono::PoseSearchConfig search;        ///< the pose search's own parameters [-]
   mono::CoarseToFineConfig coarse_to_fine;  ///< [-]
   std::uint64_t seed = 1;               ///< the filter's Pcg32 seed [-]
@@ -123,6 +139,6 @@ struct MonoSlamParams {
   /// filter checks those, OutOfRange).
   [[nodiscard]] Status Validate() const;
 };
-static_assert(sizeof(MonoSlamParams) <= 192, "MonoSlamParams budget: 192 bytes");
+static_assert(sizeof(MonoSlamParams) <= 256, "MonoSlamParams budget: 256 bytes");
 
 }  // namespace rbslam::mono_slam

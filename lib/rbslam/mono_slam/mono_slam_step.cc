@@ -23,8 +23,11 @@ Status MonoSlamCore::Step(double timestamp_s, Span<const mono::MotionHypothesis>
   const std::uint64_t t1 = Now();
   ProposeCandidates(hypothesis_count_);
   const std::uint64_t t2 = Now();
+  telemetry_.failure_stage = FailureStage::kMapInconsistent;
   RBSLAM_TRY(CheckMapConsistency());
+  telemetry_.failure_stage = FailureStage::kResampling;
   RBSLAM_TRY(ResampleCandidates());
+  telemetry_.failure_stage = FailureStage::kNone;
   ++keyframe_index_;
   for (int i = 0; i < particle_count_; ++i) {
     RecordTrajectory(&storage_.particles[static_cast<std::size_t>(i)], timestamp_s);

@@ -1,0 +1,115 @@
+// rbslam_mono's parts: options, input, outputs (see mono_main.cc for the whole tool).
+// Hosted: std:: allowed (examples).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mono_eval/trajectory_io.h"
+#include "rbslam/mono_slam/mono_slam.h"
+#include "rbslam/port_file/frame_source.h"
+#include "rbslam/port_file/image_sequence.h"
+#include "rbslam/port_file/trajectory_reader.h"
+#include "rbslam/vision/feature_tracker.h"
+
+namespace rbslam::mono_cli {
+
+using mono_slam::KeyframePoint;
+using mono_slam::LandmarkPoint;
+using mono_slam::MonoSlamTelemetry;
+using mono_slam::TrackObservation;
+
+constexpr int kExitOk = 0;
+constexpr int kExitArgs = 2;
+constexpr int kExitData = 3;
+constexpr int kExitNoInit = 4;
+
+// Capacities: EuRoC's 752x480 fits; the filter takes at most 64 observations per frame.
+constexpr std::int32_t kMaxWidth = 768;
+constexpr std::int32_t kMaxHeight = 576;
+constexpr int kFeatures = 64;
+using Config = mono_slam::MonoSlamConfig<64, kFeatures, 256, 8192, 4096, 8>;
+using Tracker = vision::FeatureTracker<kFeatures, kMaxWidth, kMaxHeight, 4>;
+
+enum class Input { kNone, kTsukuba, kImages, kTum, kEuroc, kDevice };
+
+struct Options {
+  Input input = Input::kNone;
+  std::string path;
+  std::string timestamps;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  bool has_fx = false, has_fy = false, has_cx = false, has_cy = false;
+  RadTanDistortion<float> distortion;
+  bool half = false;
+  long max_frames = -1;
+  int keyframe_every = 0;  // 0: automatic
+  int init_gap = -1;       // fixed mode: frames between key frames 1 and 2 (-1: = every * 2)
+  int particles = 20;
+  enum class Search { kCoarseToFine, kFullGrid, kRansac } search = Search::kCoarseToFine;
+  int ransac_samples = 1000;
+  float ransac_threshold_px = 1.0f;
+  bool frame_poses = true;  // localise the frames between key frames
+  int loops = 1;            // play the sequence this many times (capacity test)
+  std::uint64_t seed = 1;
+  std::string out = ".";
+  int features = kFeatures;
+  float pixel_sigma = 1.0f;  // the filter's default is 0.5 px (simulation); see README
+  float parallax = -1.0f;       // automatic key frames: parallax proxy [rad] (-1: default)
+  float init_parallax = -1.0f;  // [rad]
+  float min_inlier_fraction = -1.0f;  // map-consistency check (-1: the filter's default)
+  bool quiet = false;
+};
+
+void Usage(FILE* f);
+/// Returns kExitOk or kExitArgs (message printed); --help prints the usage and exits 0.
+int ParseArgs(int argc, char** argv, Options* o);
+
+/// mkdir -p.
+bool MakeDir(const std::string& dir);
+
+// Everything the run needs from its input.
+struct InputData {
+  std::unique_ptr<port_file::FrameSource> source;
+  port_file::ImageSequenceSource* sequence = nullptr;  // when it is a file sequence
+  PinholeCamera<float> camera;       // at the delivered resolution (after --half)
+  bool resize_half = false;          // the camera source: downsample here
+  std::vector<port_file::StampedPose> gt;  // world_T_camera
+  bool gt_camera_axes = false;       // ground-truth world in camera axes (y down, z forward)
+  std::string name;
+};
+/// Opens o.path as o.input; returns kExitOk, kExitArgs or kExitData (message printed).
+int OpenInput(const Options& o, InputData* in);
+
+struct FrameLog {
+  std::int64_t frame = 0;
+  double timestamp_s = 0;
+  int tracks = 0;
+  int new_tracks = 0;
+  bool keyframe = false;
+  Status status;
+  MonoSlamTelemetry tel;
+  double ms = 0;
+  // The frame's pose relative to the best particle's newest key frame at that moment (when
+  // tel.frame_localised and a map exists): placed on the final best trajectory at the end.
+  std::uint32_t slam_frame = 0;   // AddFrame index (KeyframePoint::frame)
+  std::uint32_t anchor_frame = 0; // AddFrame index of that key frame
+  bool anchored = false;
+  Se3f anchor_T_frame;
+};
+
+/// Every frame with a pose, on the final best trajectory `keyframes`: a key frame's own pose,
+/// else its anchor key frame's pose ⊕ anchor_T_frame (frames whose anchor is not on the final
+/// trajectory are left out). `timestamp_offset_s` per log entry (loops) is already applied.
+std::vector<mono_eval::StampedPose> FrameTrajectory(const std::vector<FrameLog>& log,
+                                                    const std::vector<KeyframePoint>& keyframes);
+
+mono_eval::StampedPose ToEval(const KeyframePoint& k);
+bool WriteTum(const std::string& path, const std::vector<mono_eval::StampedPose>& poses,
+              const char* comment);
+bool WritePly(const std::string& path, const std::vector<LandmarkPoint>& lms);
+bool WriteTelemetry(const std::string& path, const std::vector<FrameLog>& log);
+
+}  // namespace rbslam::mono_cli

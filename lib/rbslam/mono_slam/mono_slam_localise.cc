@@ -1,0 +1,58 @@
+// MonoSlamCore: a pose for every frame (beyond the paper, which estimates key frames only).
+// Between key frames the best particle's landmarks in view pin the camera down: Gauss-Newton
+// on their reprojection (RefineProposal, map_refined_proposal.h) from the previous frame's pose
+// extrapolated at constant velocity, under a weak prior (MonoSlamParams::localisation). Nothing
+// of the filter changes: particles, weights, landmarks and the random stream stay as they are.
+#include <algorithm>
+
+#include "rbslam/mono_slam/map_refined_proposal.h"
+#include "rbslam/mono_slam/mono_slam.h"
+
+namespace rbslam::mono_slam {
+
+void MonoSlamCore::KeyframeLocalised() {
+  const Se3f& world_T_camera = storage_.particles[static_cast<std::size_t>(best_)].world_T_camera;
+  // A frame-to-frame velocity only from two localised frames in a row of the same map.
+  frame_velocity_ = frame_localised_previous_ ? frame_pose_.Inverse() * world_T_camera : Se3f();
+  frame_pose_ = world_T_camera;
+  frame_localised_previous_ = true;
+  telemetry_.frame_localised = true;
+}
+
+void MonoSlamCore::LocaliseFrame() {
+  const bool was_localised = frame_localised_previous_;
+  frame_localised_previous_ = false;
+  const FrameLocalisation& lp = params_.localisation;
+  if (!lp.enabled || !has_map_ || phase_ != Phase::kTracking) return;
+  const int n = GatherMapObservations(best_);
+  if (n < lp.min_landmarks) return;
+  const MonoParticle& best = storage_.particles[static_cast<std::size_t>(best_)];
+  // The prior: the last frame's pose at constant velocity (or the key frame's), wide enough
+  // for the motion of several frames.
+  const Se3f predicted = was_localised ? frame_pose_ * frame_velocity_ : best.world_T_camera;
+  const float step = std::max(best.previous_T_camera.translation().norm(), 1e-6f);
+  const float sigma_t = lp.prior_translation * step;
+  const float sigma_r = lp.prior_rotation_rad;
+  Mat6f prior = Mat6f::Zero();
+  for (int k = 0; k < 3; ++k) {
+    prior(k, k) = sigma_t * sigma_t;          // ρ
+    prior(k + 3, k + 3) = sigma_r * sigma_r;  // ω
+  }
+  RefinedProposal r;
+  const Status s = RefineProposal(predicted, prior,
+                                  Span<const MapObservation>(storage_.map_obs.data(),
+                                                             static_cast<std::size_t>(n)),
+                                  noise_, params_.gate_mahalanobis2, lp.iterations, &r);
+  telemetry_.frame_inliers = r.inliers;
+  if (!s.ok() || r.inliers < lp.min_landmarks ||
+      static_cast<float>(r.inliers) < lp.min_inlier_fraction * static_cast<float>(n) ||
+      !r.mean.translation().allFinite()) {
+    return;
+  }
+  frame_velocity_ = was_localised ? frame_pose_.Inverse() * r.mean : Se3f();
+  frame_pose_ = r.mean;
+  frame_localised_previous_ = true;
+  telemetry_.frame_localised = true;
+}
+
+}  // namespace rbslam::mono_slam
