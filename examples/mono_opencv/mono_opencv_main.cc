@@ -81,6 +81,7 @@ void Usage(FILE* f) {
       "  --kf-fraction F      key frame when map inliers < F x those at the last (default %.2f)\n"
       "  --tri-parallax DEG   minimum triangulation angle at key frames (default %.1f)\n"
       "  --fb PX              KLT forward-backward threshold, 0 = off (default %.1f)\n"
+      "  --subpixel           refine new corners with cv::cornerSubPix (default off)\n"
       "  --out DIR            output folder (default .; created if missing)\n"
       "  --quiet              no progress lines\n"
       "outputs in DIR: trajectory.txt (TUM, every localised frame, camera-to-world),\n"
@@ -135,6 +136,8 @@ int ParseArgs(int argc, char** argv, Options* o) {
       ++i;
     } else if (is("--half")) {
       o->half = true;
+    } else if (is("--subpixel")) {
+      o->vo.subpixel = true;
     } else if (is("--quiet")) {
       o->quiet = true;
     } else if (is("--max-frames")) {

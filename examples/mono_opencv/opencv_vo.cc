@@ -121,6 +121,10 @@ void OpencvVo::Detect(const cv::Mat& grey, int anchor_kf) {
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(grey, corners, need, p_.quality_level, p_.min_distance_px, mask,
                           p_.block_size, false, 0.04);
+  if (p_.subpixel && !corners.empty()) {
+    cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.01));
+  }
   for (const cv::Point2f& c : corners) {
     Track t;
     t.id = next_id_++;
@@ -278,7 +282,7 @@ bool OpencvVo::TryInitialise(int frame) {
     const cv::Point2d r1 = Project(pose, x, &d1) - q1[k];
     const double par = ParallaxDeg(x, c0, c1);
     const std::size_t i = which[k];
-    if (par < p_.tri_min_parallax_deg) {
+    if (par < p_.init_point_parallax_deg) {
       status[i] = 2;  // not an outlier, just too close to the baseline's direction or too far
       continue;
     }

@@ -32,6 +32,7 @@ struct VoParams {
   double quality_level = 0.01;      ///< Shi-Tomasi quality (fraction of the best corner) [-]
   double min_distance_px = 20.0;    ///< minimum corner spacing [px]
   int block_size = 3;               ///< Shi-Tomasi window [px]
+  bool subpixel = false;            ///< refine new corners with cv::cornerSubPix [-]
   int klt_window = 21;              ///< KLT window side [px]
   int klt_levels = 3;               ///< KLT pyramid levels above the image (OpenCV maxLevel) [-]
   double fb_threshold_px = 1.0;     ///< forward-backward check (<= 0: off) [px]
@@ -39,7 +40,8 @@ struct VoParams {
   // Initialisation.
   double init_min_flow_px = 15.0;   ///< median displacement before the 5-point is tried [px]
   double init_min_parallax_deg = 2.0;  ///< median triangulation angle to accept [deg]
-  int init_min_points = 60;         ///< triangulated points to accept [-]
+  int init_min_points = 40;         ///< triangulated points to accept [-]
+  double init_point_parallax_deg = 1.0;  ///< initial map: smaller angles wait for a key frame [deg]
   double essential_threshold_px = 1.0;  ///< RANSAC threshold of findEssentialMat [px]
   // Tracking.
   double pnp_threshold_px = 1.5;    ///< solvePnPRansac reprojection threshold [px]
