@@ -3,12 +3,14 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "rbslam/grid/grid_slam.h"
+#include "rbslam/grid/scan_integration.h"
 #include "rbslam/port_file/grid_export.h"
 #include "rbslam/port_file/map_writer.h"
 #include "rbslam/port_file/svg_writer.h"
@@ -20,7 +22,9 @@ namespace {
 namespace pf = rbslam::port_file;
 
 constexpr int kMaxBeams = 720;          // Intel 180, URG-04LX 682.
-constexpr int kTable = 64 * 64;         // 102.4 m x 102.4 m at 5 cm.
+// 160 x 160 patches: 256 m x 256 m at 5 cm (a table of 51 KB per particle; only patches that
+// hold cells take pool memory). The map is centred on the start pose.
+constexpr int kTable = 160 * 160;
 // <= 30 particles: 20000 patches (20.6 MB; ~30 private maps of 660 patches = 1690 m^2 each),
 // 30000 trajectory nodes. <= 50 particles: 32000 patches, 50000 nodes.
 using Config30 = GridSlamConfig<30, kMaxBeams, kTable, 20000, 30000, 100, 8>;
@@ -34,6 +38,57 @@ std::string Where(const char* file, unsigned line, const char* what) {
   char buf[512];
   std::snprintf(buf, sizeof(buf), "%s:%u: %s", file, line, what);
   return buf;
+}
+
+/// A scan as the filter received it (stored form), for the map check.
+struct StoredScan {
+  std::vector<float> ranges;
+  float angle_min = 0.0f;
+  float angle_increment = 0.0f;
+  float range_max = 0.0f;
+};
+
+/// Telemetry of the filter step that integrated one scan (by Update index).
+struct StepRecord {
+  bool processed = false;
+  float neff = 0.0f;
+  bool resampled = false;
+  int fallbacks = 0;
+  int evaluations = 0;
+};
+
+/// Occupied cells (log-odds > 0.4 nat) of the processed scans mapped at `poses` (laser poses in
+/// the map frame), with the filter's map update. Storage static: one map of the filter's table.
+long long MapOccupiedCells(const GridGeometry& geometry, const MapUpdateParams& update,
+                           const std::vector<StoredScan>& scans,
+                           const std::vector<std::uint32_t>& scan_index,
+                           const std::vector<pf::Pose2d>& poses) {
+  static PatchPool<kTable> pool;
+  static std::uint16_t table[kTable];
+  pool.Reset();
+  for (std::uint16_t& id : table) id = kNoPatch;
+  OccupancyGrid grid(&pool, Span<std::uint16_t>(table, kTable), &geometry);
+  for (std::size_t i = 0; i < poses.size() && i < scan_index.size(); ++i) {
+    const StoredScan& sc = scans[scan_index[i]];
+    LaserScanView v;
+    v.ranges = Span<const float>(sc.ranges.data(), sc.ranges.size());
+    v.angle_min = sc.angle_min;
+    v.angle_increment = sc.angle_increment;
+    v.range_max = sc.range_max;
+    const Se2f pose(static_cast<float>(poses[i].x), static_cast<float>(poses[i].y),
+                    static_cast<float>(poses[i].theta));
+    IntegrateScan(grid, pose, v, update).IgnoreError();  // pool full: counted as is
+  }
+  long long occupied = 0;
+  const int occupied_q = 4;  // log-odds > 0.4 nat (units of 0.1 nat)
+  for (int py = 0; py < geometry.patches_y(); ++py) {
+    for (int px = 0; px < geometry.patches_x(); ++px) {
+      const std::int8_t* cells = grid.PatchCells(px, py);
+      if (cells == nullptr) continue;
+      for (int c = 0; c < kPatchCells; ++c) occupied += cells[c] > occupied_q ? 1 : 0;
+    }
+  }
+  return occupied;
 }
 
 template <class Config>
@@ -84,6 +139,9 @@ void Run(const RunOptions& o, RunReport* rep) {
 
   std::vector<pf::Pose2d> reference_by_scan, odometry_by_scan;
   std::vector<double> time_by_scan;
+  std::vector<unsigned> line_by_scan;
+  std::vector<StoredScan> stored_scans;
+  std::vector<StepRecord> steps;
   bool initialised = false;
   Status s;
   int n = 0;
@@ -132,11 +190,27 @@ void Run(const RunOptions& o, RunReport* rep) {
       // Keep the scan index bookkeeping aligned with Update() calls that succeeded only.
       continue;
     }
-    if (slam.telemetry().processed) {
-      rep->smp_fallbacks += slam.telemetry().smp_fallbacks;
-      rep->smp_evaluations += slam.telemetry().smp_evaluations;
-    }
     reference_by_scan.push_back(scan.reference_pose);
+    line_by_scan.push_back(scan.line);
+    steps.emplace_back();
+    if (slam.telemetry().processed) {
+      const StepTelemetry& tm = slam.telemetry();
+      rep->smp_fallbacks += tm.smp_fallbacks;
+      rep->smp_evaluations += tm.smp_evaluations;
+      if (tm.processed_scan >= 0 && static_cast<std::size_t>(tm.processed_scan) < steps.size()) {
+        StepRecord& sr = steps[static_cast<std::size_t>(tm.processed_scan)];
+        sr = {true, tm.neff, tm.resampled, tm.smp_fallbacks, tm.smp_evaluations};
+      }
+    }
+    if (o.map_check) {
+      const LaserScanView lv = laser.view();
+      StoredScan sc;
+      sc.ranges.assign(lv.ranges.begin(), lv.ranges.end());
+      sc.angle_min = lv.angle_min;
+      sc.angle_increment = lv.angle_increment;
+      sc.range_max = lv.range_max;
+      stored_scans.push_back(std::move(sc));
+    }
     odometry_by_scan.push_back(scan.odometry_pose);
     time_by_scan.push_back(scan.timestamp_s);
     rep->has_reference = scan.has_reference;
@@ -160,8 +234,13 @@ void Run(const RunOptions& o, RunReport* rep) {
   }
   const Status f = slam.Flush();
   if (f.ok() && slam.telemetry().processed) {
-    rep->smp_fallbacks += slam.telemetry().smp_fallbacks;
-    rep->smp_evaluations += slam.telemetry().smp_evaluations;
+    const StepTelemetry& tm = slam.telemetry();
+    rep->smp_fallbacks += tm.smp_fallbacks;
+    rep->smp_evaluations += tm.smp_evaluations;
+    if (tm.processed_scan >= 0 && static_cast<std::size_t>(tm.processed_scan) < steps.size()) {
+      steps[static_cast<std::size_t>(tm.processed_scan)] = {true, tm.neff, tm.resampled,
+                                                             tm.smp_fallbacks, tm.smp_evaluations};
+    }
   }
   if (!f.ok()) {
     rep->error = Where(o.log_path.c_str(), 0, "Flush failed");
@@ -188,8 +267,10 @@ void Run(const RunOptions& o, RunReport* rep) {
   std::vector<TrajectoryPoint> traj(static_cast<std::size_t>(slam.TrajectoryLength(best)));
   const int got = slam.CopyTrajectory(best, Span<TrajectoryPoint>(traj.data(), traj.size()));
   traj.resize(static_cast<std::size_t>(got));
+  std::vector<std::uint32_t> traj_scan_index;
   for (const TrajectoryPoint& p : traj) {
     if (p.scan_index >= reference_by_scan.size()) continue;
+    traj_scan_index.push_back(p.scan_index);
     rep->best_trajectory.push_back(ToPose(p.world_T_robot));
     rep->reference.push_back(reference_by_scan[p.scan_index]);
     rep->odometry.push_back(odometry_by_scan[p.scan_index]);
@@ -201,15 +282,71 @@ void Run(const RunOptions& o, RunReport* rep) {
     rep->loop_gap_rad = std::fabs(d.theta);
   }
   if (rep->has_reference) {
+    // One-step errors of the best trajectory: the first bad one, and the CSV.
+    std::FILE* csv = o.steps_csv.empty() ? nullptr : std::fopen(o.steps_csv.c_str(), "w");
+    if (csv != nullptr) {
+      std::fprintf(csv, "scan,line,trans_err_m,rot_err_deg,neff,resampled,fallbacks,evaluations\n");
+    }
+    for (std::size_t i = 1; i < rep->best_trajectory.size(); ++i) {
+      const pf::Pose2d d_est = pf::Between(rep->best_trajectory[i - 1], rep->best_trajectory[i]);
+      const pf::Pose2d d_ref = pf::Between(rep->reference[i - 1], rep->reference[i]);
+      const pf::Pose2d e = pf::Between(d_ref, d_est);
+      const double t = std::hypot(e.x, e.y);
+      const double r = std::fabs(e.theta) * 180.0 / M_PI;
+      const std::uint32_t k = traj_scan_index[i];
+      if (rep->first_bad_step < 0 && (t > 0.1 || r > 2.0)) {
+        rep->first_bad_step = static_cast<int>(k);
+        rep->first_bad_line = line_by_scan[k];
+      }
+      if (csv != nullptr) {
+        const StepRecord& sr = steps[k];
+        std::fprintf(csv, "%u,%u,%.4f,%.3f,%.2f,%d,%d,%d\n", k, line_by_scan[k], t, r,
+                     static_cast<double>(sr.neff), sr.resampled ? 1 : 0, sr.fallbacks,
+                     sr.evaluations);
+      }
+    }
+    if (csv != nullptr) std::fclose(csv);
+    if (o.map_check && !rep->best_trajectory.empty()) {
+      const pf::Pose2d map_T_ref =
+          pf::Compose(rep->best_trajectory.front(), pf::Inverse(rep->reference.front()));
+      std::vector<pf::Pose2d> aligned;
+      aligned.reserve(rep->reference.size());
+      for (const pf::Pose2d& rp : rep->reference) aligned.push_back(pf::Compose(map_T_ref, rp));
+      rep->check_occupied_reference =
+          MapOccupiedCells(params.map, params.map_update, stored_scans, traj_scan_index, aligned);
+      rep->check_occupied_slam = MapOccupiedCells(params.map, params.map_update, stored_scans,
+                                                  traj_scan_index, rep->best_trajectory);
+    }
     for (int sep : o.eval_separations) {
       rep->slam_error.push_back(ComputeRelativeError(rep->best_trajectory, rep->reference, sep));
       rep->odometry_error.push_back(ComputeRelativeError(rep->odometry, rep->reference, sep));
     }
   }
 
+  // Map extent: the closest the best trajectory came to the map edge (beams beyond it are
+  // clipped: the map does not grow).
+  rep->edge_margin_m = 1e9;
+  for (std::size_t i = 0; i < rep->best_trajectory.size(); ++i) {
+    const pf::Pose2d& q = rep->best_trajectory[i];
+    const double ox = static_cast<double>(params.map.origin_x);
+    const double oy = static_cast<double>(params.map.origin_y);
+    const double w = static_cast<double>(params.map.width) * params.map.resolution;
+    const double h = static_cast<double>(params.map.height) * params.map.resolution;
+    const double m = std::min(std::min(q.x - ox, ox + w - q.x), std::min(q.y - oy, oy + h - q.y));
+    if (m < rep->edge_margin_m) {
+      rep->edge_margin_m = m;
+      rep->edge_scan = static_cast<int>(traj_scan_index[i]);
+    }
+  }
+
   if (!o.out_prefix.empty()) {
-    std::vector<std::int8_t> cells(static_cast<std::size_t>(params.map.width) *
-                                   static_cast<std::size_t>(params.map.height));
+    int bx0 = 0, by0 = 0, bx1 = 0, by1 = 0;
+    std::size_t export_cells = 1;
+    if (pf::KnownBounds(slam.best_map(), &bx0, &by0, &bx1, &by1)) {
+      export_cells = static_cast<std::size_t>(bx1 - bx0 + 1 + 40) *
+                     static_cast<std::size_t>(by1 - by0 + 1 + 40);
+    }
+    std::vector<std::int8_t> cells(export_cells);
     pf::OccupancyImage img;
     if (pf::ExportGrid(slam.best_map(), true, 20, Span<std::int8_t>(cells.data(), cells.size()), &img).ok()) {
       const std::string base = o.out_prefix + "_map";

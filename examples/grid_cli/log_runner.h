@@ -22,7 +22,7 @@ struct RunOptions {
   int look_ahead = 3;                ///< LP: k.
   std::uint64_t seed = 1;
   float resolution = 0.05f;          ///< [m]
-  float map_size = 100.0f;           ///< [m] square map side, centred on the start pose.
+  float map_size = 256.0f;           ///< [m] square map side, centred on the start pose (<= 256).
   float min_translation = 0.2f;      ///< [m] process a scan after this much travel...
   float min_rotation = 0.15f;        ///< [rad] ...or this much turning.
   int beam_step = 1;
@@ -45,6 +45,12 @@ struct RunOptions {
   float odometry_weight = 1.0f;      ///< ScanMatcherParams::odometry_weight.
   ScanMatcherParams matcher;         ///< linear_step / angular_step / refinements / max_evaluations
                                      ///< are taken from here (odometry_weight above wins).
+  /// Map check: the processed scans mapped once at the best trajectory's poses and once at the
+  /// log's reference poses; the ratio of occupied cells flags broken maps (doubled walls).
+  bool map_check = false;
+  /// Per processed scan: the best trajectory's one-step error against the reference and the
+  /// filter's telemetry of that step, as CSV (empty: not written).
+  std::string steps_csv;
 };
 
 struct RunReport {
@@ -75,6 +81,17 @@ struct RunReport {
   std::vector<RelativeError> odometry_error;
   double loop_gap_m = 0.0;           ///< Distance first pose -> last pose of the best trajectory.
   double loop_gap_rad = 0.0;
+  // Map check (RunOptions::map_check): occupied cells (log-odds > 0.4 nat) of the two maps.
+  long long check_occupied_slam = 0;
+  long long check_occupied_reference = 0;
+  /// First processed scan (Update index) whose one-step error exceeds 0.1 m or 2 deg (-1: none),
+  /// and the log line of that scan.
+  /// Smallest distance of the best trajectory from the map edge [m] and the scan where it was:
+  /// below usable_range the map clipped beams (the map does not grow).
+  double edge_margin_m = 0.0;
+  int edge_scan = -1;
+  int first_bad_step = -1;
+  unsigned first_bad_line = 0;
 };
 
 RunReport RunLog(const RunOptions& options);

@@ -12,7 +12,7 @@
 //               [--breezy-clockwise]  (BreezySLAM: beam 0 at +fov/2) [--breezy-counts C]
 //               [--breezy-arc-scale S] (2 = BreezySLAM's conversion, 1 = textbook)
 //               [--breezy-half-axle M] [--match-steps M,RAD] [--match-refinements N]
-//               [--match-evaluations N]
+//               [--match-evaluations N] [--map-check] [--steps-csv FILE]
 // Writes PREFIX_map.pgm + PREFIX_map.yaml (ROS map_server), PREFIX_map.png, PREFIX_trajectory.txt
 // and PREFIX.svg (map, best particle path, raw odometry, the log's reference if any), prints the
 // relative-displacement error against the log's reference poses (CARMEN) and the gap between the
@@ -39,7 +39,8 @@ void Usage() {
                "  [--lp-guide-starts N] [--lp-guide-poor]\n"
                "  [--odometry-weight W] [--breezy-clockwise] [--breezy-counts C]\n"
                "  [--breezy-arc-scale S] [--breezy-half-axle M] [--match-steps M,RAD]\n"
-               "  [--match-refinements N] [--match-evaluations N]\n");
+               "  [--match-refinements N] [--match-evaluations N] [--map-check]\n"
+               "  [--steps-csv FILE]\n");
 }
 }  // namespace
 
@@ -114,6 +115,8 @@ int main(int argc, char** argv) {
     else if (a == "--match-evaluations") o.matcher.max_evaluations = std::atoi(next());
     else if (a == "--motion-noise") o.motion_noise_scale = std::strtof(next(), nullptr);
     else if (a == "--quiet") o.progress = false;
+    else if (a == "--map-check") o.map_check = true;
+    else if (a == "--steps-csv") o.steps_csv = next();
     else if (a == "--separations") {
       o.eval_separations.clear();
       const char* p = next();
@@ -181,6 +184,27 @@ int main(int argc, char** argv) {
                   d.mean_translation_m, d.rms_translation_m, d.mean_rotation_rad * 180 / M_PI,
                   d.rms_rotation_rad * 180 / M_PI);
     }
+  }
+  if (r.edge_margin_m < static_cast<double>(o.usable_range)) {
+    std::fprintf(stderr,
+                 "rbslam_grid: warning: the map (%.1f m square, centred on the start) clipped "
+                 "beams: the best trajectory came within %.1f m of its edge at scan %d (usable "
+                 "range %.1f m); use a larger --map-size\n",
+                 static_cast<double>(o.map_size), r.edge_margin_m, r.edge_scan,
+                 static_cast<double>(o.usable_range));
+    std::printf("map extent: clipped (best trajectory %.1f m from the edge at scan %d)\n",
+                r.edge_margin_m, r.edge_scan);
+  }
+  if (r.first_bad_step >= 0) {
+    std::printf("first one-step error above 0.1 m / 2 deg: scan %d (log line %u)\n",
+                r.first_bad_step, r.first_bad_line);
+  }
+  if (o.map_check && r.check_occupied_reference > 0) {
+    std::printf("map check: occupied cells %lld at the best trajectory, %lld at the reference "
+                "poses, ratio %.3f\n",
+                r.check_occupied_slam, r.check_occupied_reference,
+                static_cast<double>(r.check_occupied_slam) /
+                    static_cast<double>(r.check_occupied_reference));
   }
   if (!o.out_prefix.empty()) {
     std::printf("wrote %s_map.pgm %s_map.yaml %s_map.png %s_trajectory.txt %s.svg\n",
