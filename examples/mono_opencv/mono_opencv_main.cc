@@ -82,13 +82,15 @@ void Usage(FILE* f) {
       "  --tri-parallax DEG   minimum triangulation angle at key frames (default %.1f)\n"
       "  --fb PX              KLT forward-backward threshold, 0 = off (default %.1f)\n"
       "  --subpixel           refine new corners with cv::cornerSubPix (default off)\n"
+      "  --retriangulate F    re-triangulate a tracked map point at a key frame when its\n"
+      "                       parallax grew F-fold (0 = off; default %.1f)\n"
       "  --out DIR            output folder (default .; created if missing)\n"
       "  --quiet              no progress lines\n"
       "outputs in DIR: trajectory.txt (TUM, every localised frame, camera-to-world),\n"
       "keyframes.txt (TUM), map.svg, frames.csv\n"
       "exit: 0 ok, 2 bad arguments, 3 unreadable data, 4 never initialised\n",
       d.features, d.init_min_parallax_deg, d.pnp_threshold_px, d.kf_baseline_ratio,
-      d.kf_tracked_fraction, d.tri_min_parallax_deg, d.fb_threshold_px);
+      d.kf_tracked_fraction, d.tri_min_parallax_deg, d.fb_threshold_px, d.retriangulate_factor);
 }
 
 bool ParseDouble(const char* s, double lo, double hi, double* v) {
@@ -136,6 +138,10 @@ int ParseArgs(int argc, char** argv, Options* o) {
       ++i;
     } else if (is("--half")) {
       o->half = true;
+    } else if (is("--retriangulate")) {
+      if (!ParseDouble(v, 0, 100, &d) || (d > 0 && d < 1)) return bad(a, "needs 0 or a number in 1..100");
+      o->vo.retriangulate_factor = d;
+      ++i;
     } else if (is("--subpixel")) {
       o->vo.subpixel = true;
     } else if (is("--quiet")) {
@@ -227,13 +233,13 @@ bool WriteFrames(const std::string& path, const std::vector<FrameLog>& log) {
   FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
   std::fprintf(f, "frame,timestamp,initialised,localised,keyframe,tracks,map_tracks,inliers,"
-                  "new_points,track_ms,pose_ms\n");
+                  "new_points,retriangulated,track_ms,pose_ms\n");
   for (const FrameLog& l : log) {
     const mono_opencv::FrameReport& r = l.rep;
-    std::fprintf(f, "%lld,%.6f,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f\n",
+    std::fprintf(f, "%lld,%.6f,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f\n",
                  static_cast<long long>(l.frame), l.timestamp_s, r.initialised ? 1 : 0,
                  r.localised ? 1 : 0, r.keyframe ? 1 : 0, r.tracks, r.map_tracks, r.inliers,
-                 r.new_points, 1e3 * r.cpu_track_s, 1e3 * r.cpu_pose_s);
+                 r.new_points, r.retriangulated, 1e3 * r.cpu_track_s, 1e3 * r.cpu_pose_s);
   }
   return std::fclose(f) == 0;
 }

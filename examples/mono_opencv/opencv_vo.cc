@@ -269,6 +269,7 @@ bool OpencvVo::TryInitialise(int frame) {
   const cv::Vec3d c0 = Centre(identity), c1 = Centre(pose);
   std::vector<int> status(tracks_.size(), 0);  // 0 outlier, 1 good, 2 too little parallax
   std::vector<cv::Point3d> xs(tracks_.size());
+  std::vector<double> par_of(tracks_.size(), 0.0);
   std::vector<double> parallax;
   int good = 0;
   for (std::size_t k = 0; k < which.size(); ++k) {
@@ -292,6 +293,7 @@ bool OpencvVo::TryInitialise(int frame) {
     }
     status[i] = 1;
     xs[i] = x;
+    par_of[i] = par;
     parallax.push_back(par);
     ++good;
   }
@@ -308,6 +310,7 @@ bool OpencvVo::TryInitialise(int frame) {
     if (status[i] == 0) continue;  // RANSAC / cheirality / reprojection outlier: dropped
     t.anchor_kf = 0;
     if (status[i] == 1) {
+      t.parallax_deg = par_of[i];
       t.point = static_cast<int>(points_.size());
       points_.push_back(xs[i]);
     }
@@ -364,7 +367,8 @@ bool OpencvVo::NeedKeyframe(const Pose& pose, int inliers) const {
   return median_depth > 0 && baseline > p_.kf_baseline_ratio * median_depth;
 }
 
-int OpencvVo::TriangulateAtKeyframe(const Pose& pose) {
+int OpencvVo::TriangulateAtKeyframe(const Pose& pose, int* retriangulated) {
+  *retriangulated = 0;
   const int current = static_cast<int>(keyframes_.size()) - 1;
   const cv::Vec3d c1 = Centre(pose);
   const cv::Matx34d P1 = Projection(K_, pose);
@@ -376,7 +380,8 @@ int OpencvVo::TriangulateAtKeyframe(const Pose& pose) {
     std::vector<cv::Point2d> q0, q1;
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       const Track& t = tracks_[i];
-      if (t.point >= 0 || t.anchor_kf != a) continue;
+      if (t.anchor_kf != a) continue;
+      if (t.point >= 0 && !(p_.retriangulate_factor > 0)) continue;
       which.push_back(i);
       q0.emplace_back(t.anchor_px.x, t.anchor_px.y);
       q1.emplace_back(t.px.x, t.px.y);
@@ -393,16 +398,26 @@ int OpencvVo::TriangulateAtKeyframe(const Pose& pose) {
       const cv::Point3d x(X4.at<double>(0, static_cast<int>(k)) / w,
                           X4.at<double>(1, static_cast<int>(k)) / w,
                           X4.at<double>(2, static_cast<int>(k)) / w);
-      if (ParallaxDeg(x, c0, c1) < p_.tri_min_parallax_deg) continue;  // wait for more baseline
+      Track& t = tracks_[which[k]];
+      const double par = ParallaxDeg(x, c0, c1);
+      if (par < p_.tri_min_parallax_deg) continue;  // wait for more baseline
+      if (t.point >= 0 && par < p_.retriangulate_factor * t.parallax_deg) continue;
       double d0 = 0, d1 = 0;
       const cv::Point2d r0 = Project(pa, x, &d0) - q0[k];
       const cv::Point2d r1 = Project(pose, x, &d1) - q1[k];
       if (!(d0 > 0) || !(d1 > 0) || std::sqrt(r0.dot(r0)) > p_.tri_max_reproj_px ||
           std::sqrt(r1.dot(r1)) > p_.tri_max_reproj_px) {
-        drop[which[k]] = 1;  // enough parallax but inconsistent: a mistrack
+        // Enough parallax but inconsistent: a mistrack (a map point keeps its old position).
+        if (t.point < 0) drop[which[k]] = 1;
         continue;
       }
-      tracks_[which[k]].point = static_cast<int>(points_.size());
+      t.parallax_deg = par;
+      if (t.point >= 0) {  // the longer baseline replaces the point
+        points_[static_cast<std::size_t>(t.point)] = x;
+        ++*retriangulated;
+        continue;
+      }
+      t.point = static_cast<int>(points_.size());
       points_.push_back(x);
       ++added;
     }
@@ -514,7 +529,7 @@ FrameReport OpencvVo::Process(const cv::Mat& grey) {
       keyframes_.push_back({frame, pose});
       is_keyframe_[f] = 1;
       rep.keyframe = true;
-      rep.new_points = TriangulateAtKeyframe(pose);
+      rep.new_points = TriangulateAtKeyframe(pose, &rep.retriangulated);
       kf_inliers_ = inliers + rep.new_points;  // what the next frames should still see
       const double c2 = ThreadCpuS();
       rep.cpu_pose_s = c2 - c1;

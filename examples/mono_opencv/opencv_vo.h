@@ -54,6 +54,9 @@ struct VoParams {
   // Triangulation at key frames.
   double tri_min_parallax_deg = 1.5;  ///< smaller: the track waits for a later key frame [deg]
   double tri_max_reproj_px = 2.0;   ///< reprojection error in both views [px]
+  /// A map point still tracked is triangulated again (birth key frame -> this key frame) when
+  /// its parallax has grown by this factor since it was triangulated (0: never) [-].
+  double retriangulate_factor = 1.5;
 };
 
 struct CameraK {
@@ -76,6 +79,7 @@ struct FrameReport {
   int map_tracks = 0;        ///< tracks with a map point before PnP [-]
   int inliers = 0;           ///< PnP inliers [-]
   int new_points = 0;        ///< points triangulated at this key frame [-]
+  int retriangulated = 0;    ///< map points triangulated again with a longer baseline [-]
   double cpu_track_s = 0;    ///< thread CPU: pyramid, KLT, corner detection [s]
   double cpu_pose_s = 0;     ///< thread CPU: initialisation, PnP, triangulation [s]
   std::string error;         ///< a caught OpenCV exception (the frame is then not localised)
@@ -108,6 +112,7 @@ class OpencvVo {
     int point = -1;            ///< map point index, -1 none
     int anchor_kf = -1;        ///< key frame it was born in (index into keyframes_), -1: pre-init
     cv::Point2f anchor_px;     ///< its position in that key frame (or the reference frame) [px]
+    double parallax_deg = 0;   ///< triangulation angle of its map point [deg]
   };
   struct Keyframe {
     int frame = 0;
@@ -123,7 +128,7 @@ class OpencvVo {
   bool TryInitialise(int frame);
   bool SolvePnp(const std::vector<Observation>& obs, const Pose& guess, Pose* out,
                 int* inliers, std::vector<std::uint8_t>* inlier_mask);
-  int TriangulateAtKeyframe(const Pose& pose);
+  int TriangulateAtKeyframe(const Pose& pose, int* retriangulated);
   bool NeedKeyframe(const Pose& pose, int inliers) const;
   cv::Point2d Project(const Pose& p, const cv::Point3d& x, double* depth) const;
 
