@@ -58,13 +58,6 @@ for res in "${RESOLUTIONS[@]}"; do
     # shellcheck disable=SC2086  # options are split on purpose
     "$exe" --tsukuba "$tsukuba" $res_opt $opts --quiet --out "$dir" > "$log" 2>&1
     rc=$?
-    # "ATE (Sim(3), N what): rmse X cm = Y % of the Z m path"
-    n=$(field "$log" '^ATE \(Sim\(3\), ([0-9]+ [a-z ]+)\):.*')
-    ate_cm=$(field "$log" '^ATE \(Sim\(3\).*: rmse ([0-9.]+) cm = .*')
-    ate_pct=$(field "$log" '^ATE \(Sim\(3\).* cm = ([0-9.]+) % of the .*')
-    rpe_t=$(field "$log" '^RPE .*trans rmse ([0-9.]+) cm.*')
-    rpe_r=$(field "$log" '^RPE .*rot rmse ([0-9.]+) deg.*')
-    rpe_what=$(field "$log" '^RPE \((consecutive [a-z ]+),.*')
     # ms/frame: "X ms/frame total" (OpenCV baseline), else the sum of rbslam_mono's
     # "X ms/frame tracker" and "Y ms/frame filter".
     ms=$(field "$log" '.* ([0-9.]+) ms/frame total.*')
@@ -75,19 +68,25 @@ for res in "${RESOLUTIONS[@]}"; do
         ms=$(awk -v a="$t" -v b="$f" 'BEGIN { printf "%.2f", a + b }')
       fi
     fi
-    if [[ -z "$ate_pct" ]]; then
+    # One row per "ATE (Sim(3), N what): rmse X cm = Y % of the Z m path" line (every frame,
+    # key frames, ...), with the "RPE (what, N pairs): trans rmse X cm, rot rmse Y deg" line
+    # that follows it.
+    rows=$(awk -v label="$label" -v res="$res_name" -v ms="${ms:--}" -v rc="$rc" '
+      function num(s, re,   m) { if (match(s, re)) { m = substr(s, RSTART, RLENGTH); gsub(/[^0-9.]/, "", m); return m } return "" }
+      /^ATE \(Sim\(3\), / {
+        what = $0; sub(/^ATE \(Sim\(3\), /, "", what); sub(/\).*/, "", what)
+        cm = num($0, "rmse [0-9.]+ cm"); pct = num($0, "= [0-9.]+ %"); pending = 1; next
+      }
+      /^RPE \(/ && pending {
+        rw = $0; sub(/^RPE \(/, "", rw); sub(/,.*/, "", rw)
+        t = num($0, "trans rmse [0-9.]+ cm"); r = num($0, "rot rmse [0-9.]+ deg")
+        printf "| %s | %s | %s | %s | %s | %s / %s (%s) | %s | %s |\n", label, res, what, pct, cm, t, r, rw, (n++ ? "(same run)" : ms), rc
+        pending = 0
+      }' "$log")
+    if [[ -z "$rows" ]]; then
       echo "| $label | $res_name | – | – | – | – | ${ms:-–} | $rc (no ATE line, see $log) |"
-      continue
-    fi
-    echo "| $label | $res_name | $n | $ate_pct | $ate_cm | $rpe_t / $rpe_r (${rpe_what}) | ${ms:-–} | $rc |"
-    # The OpenCV baseline also prints its key frames alone (rbslam_mono writes key frames only).
-    kf=$(field "$log" '^key frames only \(([0-9]+)\):.*')
-    if [[ -n "$kf" ]]; then
-      kf_cm=$(field "$log" '^key frames only.*ATE rmse ([0-9.]+) cm.*')
-      kf_pct=$(field "$log" '^key frames only.* cm = ([0-9.]+) % of.*')
-      kf_t=$(field "$log" '^key frames only.*trans rmse ([0-9.]+) cm.*')
-      kf_r=$(field "$log" '^key frames only.*rot rmse ([0-9.]+) deg.*')
-      echo "| $label (its key frames only) | $res_name | $kf key frames | $kf_pct | $kf_cm | $kf_t / $kf_r (consecutive key frames) | (same run) | $rc |"
+    else
+      echo "$rows"
     fi
   done
 done

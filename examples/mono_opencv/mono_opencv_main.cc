@@ -7,6 +7,7 @@
 // Exit codes (as rbslam_mono): 0 ok, 2 bad arguments, 3 unreadable data / unwritable output,
 // 4 never initialised.
 // Hosted example (std::, OpenCV; built with -fexceptions because OpenCV throws).
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -395,7 +396,7 @@ int main(int argc, char** argv) {
               "ms/frame total; process CPU incl. decoding %.2f ms/frame, other threads %.2f s)\n",
               wall_s, fr / wall_s, cpu_track, cpu_pose, fr / (cpu_track + cpu_pose),
               1e3 * cpu_track / fr, 1e3 * cpu_pose / fr, 1e3 * (cpu_track + cpu_pose) / fr,
-              1e3 * proc_s / fr, proc_s - thread_s);
+              1e3 * proc_s / fr, std::max(0.0, proc_s - thread_s));
   if (!g_vo.initialised()) {
     std::fprintf(stderr, "rbslam_mono_opencv: never initialised (no frame pair with enough "
                          "parallax in %zu frames; see %s/frames.csv)\n",
@@ -456,10 +457,13 @@ int main(int argc, char** argv) {
     // key frames only).
     mono_eval::EvalResult kr;
     if (mono_eval::Evaluate(gt, est_kf, eo, &kr, &err).ok()) {
-      std::printf("key frames only (%zu): ATE rmse %.2f cm = %.2f %% of the %.3f m path; RPE "
-                  "(consecutive key frames) trans rmse %.2f cm, rot rmse %.2f deg\n",
+      std::printf("ATE (Sim(3), %zu key frames): rmse %.2f cm = %.2f %% of the %.3f m path "
+                  "(mean %.2f cm, max %.2f cm), scale %.4f\n",
                   kr.ate.count, 100 * kr.ate.rmse_m, kr.ate.rmse_percent, kr.ate.path_length_m,
-                  100 * kr.rpe.trans_rmse_m, kr.rpe.rot_rmse_rad * 180.0 / M_PI);
+                  100 * kr.ate.mean_m, 100 * kr.ate.max_m, kr.alignment.gt_S_est.scale);
+      std::printf("RPE (consecutive key frames, %zu pairs): trans rmse %.2f cm, rot rmse %.2f "
+                  "deg\n",
+                  kr.rpe.count, 100 * kr.rpe.trans_rmse_m, kr.rpe.rot_rmse_rad * 180.0 / M_PI);
     }
     mono_eval::PlotPath gp;
     for (const auto& p : gt) gp.positions.push_back(p.world_T_body.translation());
