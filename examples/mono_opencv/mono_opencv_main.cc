@@ -397,6 +397,20 @@ int main(int argc, char** argv) {
               wall_s, fr / wall_s, cpu_track, cpu_pose, fr / (cpu_track + cpu_pose),
               1e3 * cpu_track / fr, 1e3 * cpu_pose / fr, 1e3 * (cpu_track + cpu_pose) / fr,
               1e3 * proc_s / fr, std::max(0.0, proc_s - thread_s));
+  if (g_vo.initialised() && localised < g_vo.frames()) {
+    int first_lost = -1;
+    for (int i = g_vo.init_frame(); i < g_vo.frames() && first_lost < 0; ++i) {
+      if (!g_vo.localised(i)) first_lost = i;
+    }
+    const std::string where =
+        first_lost >= 0 ? ", the first at frame " + std::to_string(first_lost) : std::string();
+    std::printf("warning: %d of %zu frames not localised (%d before the reference frame or "
+                "the initialisation, %d PnP failures%s; no relocalisation: they are left out "
+                "of trajectory.txt)\n",
+                g_vo.frames() - localised, frames,
+                g_vo.frames() - localised - g_vo.lost_frames(), g_vo.lost_frames(),
+                where.c_str());
+  }
   if (!g_vo.initialised()) {
     std::fprintf(stderr, "rbslam_mono_opencv: never initialised (no frame pair with enough "
                          "parallax in %zu frames; see %s/frames.csv)\n",

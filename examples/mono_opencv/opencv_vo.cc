@@ -455,6 +455,8 @@ FrameReport OpencvVo::Process(const cv::Mat& grey) {
         tracks_.clear();
         pre_init_obs_.clear();
         Detect(grey, -1);
+        // The world moves to this frame: the earlier frames (the old reference) are not localised.
+        std::fill(localised_.begin(), localised_.end(), 0);
         reference_frame_ = frame;
         localised_[static_cast<std::size_t>(frame)] = 1;  // the world frame
         save_obs();
