@@ -45,8 +45,13 @@ if(RBSLAM_BUILD_TESTS)
     --tsukuba /nonexistent --max-frames)
   rbslam_mono_opencv_case(missing_folder 3 "cannot open Tsukuba folder '/nonexistent_rbslam_dir'"
     --tsukuba /nonexistent_rbslam_dir --out ${CMAKE_CURRENT_BINARY_DIR}/missing)
-  # Real data (../shared/data): 40 frames of Tsukuba at 320x240.
-  set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba)
+  # Real data ($ENV{RBSLAM_DATA_DIR} at configure time, else ../shared/data): 40 frames of
+  # Tsukuba at 320x240.
+  if(DEFINED ENV{RBSLAM_DATA_DIR})
+    set(_tsukuba $ENV{RBSLAM_DATA_DIR}/tsukuba)
+  else()
+    set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba)
+  endif()
   if(EXISTS ${_tsukuba}/frame_00000.jpg)
     set(_out ${CMAKE_CURRENT_BINARY_DIR}/tsukuba_short)
     add_test(NAME mono_opencv_tsukuba_short
