@@ -8,7 +8,9 @@
 //   guess + cv::solvePnPRefineLM on the inliers) against the triangulated map; key frames
 //   when the tracked map points drop or the baseline grows; at a key frame the tracks without
 //   a map point are triangulated between the key frame they were born in and this one (from
-//   the PnP poses), and corners are replenished. No bundle adjustment, no loop closure.
+//   the PnP poses), map points still tracked are triangulated again when their parallax has
+//   grown (VoParams::retriangulate_factor), and corners are replenished. No bundle
+//   adjustment (poses and points are never optimised jointly), no loop closure.
 // The scale is the initial baseline's (|t| = 1).
 //
 // Hosted example code: std::vector and OpenCV (which throws: the .cc is built with
