@@ -20,6 +20,11 @@ if(TARGET rbslam_port_v4l2)
 endif()
 rbslam_relaxed(rbslam_mono_cli)
 
+# Synthetic sequences for the tests (TUM layout, PGM frames).
+add_executable(rbslam_mono_synth synth_main.cc)
+target_link_libraries(rbslam_mono_synth PRIVATE rbslam::geometry)
+rbslam_relaxed(rbslam_mono_synth)
+
 if(RBSLAM_BUILD_TESTS)
   # Each case runs the tool through two_view's check_cli.cmake: exit code + a regex on the output.
   function(rbslam_mono_case name expect_rc regex)
@@ -42,6 +47,34 @@ if(RBSLAM_BUILD_TESTS)
     --tsukuba /nonexistent_rbslam_dir --out ${CMAKE_CURRENT_BINARY_DIR}/missing)
   rbslam_mono_case(missing_images 3 "cannot open image folder '/nonexistent_rbslam_dir'"
     --images /nonexistent_rbslam_dir --fx 300 --fy 300 --cx 160 --cy 120)
+  rbslam_mono_case(bad_search 2 "--search needs c2f, full or ransac"
+    --tsukuba /nonexistent --search kalman)
+  rbslam_mono_case(bad_loop 2 "--loop needs an integer in 1\\.\\.100"
+    --tsukuba /nonexistent --loop 0)
+  # Synthetic sequences (rbslam_mono_synth, TUM layout): a static camera and a camera turning
+  # in place never make a map (exit 4); sliding then turning in place keeps one map and its
+  # scale; the same played three times (--loop) keeps fixed memory and says what it lost.
+  set(_synth ${CMAKE_CURRENT_BINARY_DIR}/synth)
+  set(_k --fx;300;--fy;300;--cx;159.5;--cy;119.5;--quiet)
+  foreach(motion static rotate slide-rotate)
+    add_test(NAME mono_cli_synth_${motion}_data
+             COMMAND rbslam_mono_synth --motion ${motion} --frames 80 --out ${_synth}/${motion})
+    set_tests_properties(mono_cli_synth_${motion}_data PROPERTIES FIXTURES_SETUP synth_${motion})
+  endforeach()
+  function(rbslam_mono_synth_case name motion expect_rc regex)
+    add_test(NAME mono_cli_${name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_mono_cli>
+                     "-DARGS=--tum;${_synth}/${motion};${_k};--out;${_synth}/out_${name};${ARGN}"
+                     -DEXPECT_RC=${expect_rc} "-DREGEX=${regex}"
+                     -P ${PROJECT_SOURCE_DIR}/examples/two_view/check_cli.cmake)
+    set_tests_properties(mono_cli_${name} PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED synth_${motion})
+  endfunction()
+  rbslam_mono_synth_case(static_camera static 4 "key frames 0, segments 0.*tracking never initialised")
+  rbslam_mono_synth_case(turn_in_place rotate 4 "key frames 0, segments 0.*tracking never initialised")
+  rbslam_mono_synth_case(slide_then_turn slide-rotate 0
+    "segments 1, failed key frames 0.*ATE \\(Sim\\(3\\), [4-8][0-9] frames\\): rmse [0-9.]+ cm = [0-3]\\.[0-9]+ %")
+  rbslam_mono_synth_case(loop_three_times slide-rotate 0
+    "frames 240 .*ATE \\(Sim\\(3\\), [0-9]+ frames\\)" --loop 3)
   # Real data (../shared/data): 40 frames of Tsukuba at 320x240.
   set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba)
   if(EXISTS ${_tsukuba}/frame_00000.jpg)

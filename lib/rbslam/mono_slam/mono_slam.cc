@@ -412,6 +412,14 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   }
   const bool initialising = phase_ == Phase::kInitialising;
   telemetry_.matches = MatchWithKeyframe();
+  if (initialising && !force_keyframe && telemetry_.matches < params_.min_matches) {
+    // The reference's tracks are gone before any initialisation (e.g. the camera turned away):
+    // this frame becomes the reference.
+    StoreKeyframe();
+    keyframe_timestamp_ = timestamp_s;
+    telemetry_.failures = 0;
+    return Status::Ok();
+  }
   if (!force_keyframe && !IsKeyframe(initialising)) {
     LocaliseFrame();
     return Status::Ok();

@@ -307,6 +307,7 @@ class MonoSlamCore {
   Status Initialise(double timestamp_s, Span<const mono::MotionHypothesis> external);
   Status UseExternalHypotheses(Span<const mono::MotionHypothesis> external, bool initialising);
   void KeepUsableHypotheses(bool initialising);
+  int ParallaxInliers(const mono::MotionHypothesis& h) const;
   void ShareParticles(int h, int n, std::int32_t* share) const;
   void InitialiseLandmarks(int i);
   bool CreateTwoViewLandmark(int i, const Se3f& world_T_anchor, const Vec3f& q_anchor, int b,

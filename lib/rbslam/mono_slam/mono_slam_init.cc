@@ -48,19 +48,47 @@ Status MonoSlamCore::UseExternalHypotheses(Span<const mono::MotionHypothesis> ex
   return Status::Degenerate();
 }
 
+int MonoSlamCore::ParallaxInliers(const mono::MotionHypothesis& h) const {
+  const float cos_min = std::cos(params_.min_parallax_rad);
+  int n = 0;
+  for (std::int32_t m = 0; m < match_count_ && m < 64; ++m) {
+    if ((h.inlier_mask & mono::Bit(m)) == 0u) continue;
+    const Vec3f a = storage_.q1[static_cast<std::size_t>(m)].normalized();
+    const Vec3f b = (h.camera1_R_camera2 * storage_.q2[static_cast<std::size_t>(m)]).normalized();
+    if (a.dot(b) <= cos_min) ++n;
+  }
+  return n;
+}
+
 void MonoSlamCore::KeepUsableHypotheses(bool initialising) {
   // Keep what the motion model uses: at most max_hypotheses (1 for kBestOnly), and at
-  // initialisation only hypotheses with a translation (a pure rotation fixes no scale) that
-  // explain enough of the matches.
+  // initialisation only hypotheses with a well-defined translation (a pure rotation fixes no
+  // scale: degenerate ones and those failing cheirality are dropped) that explain enough of
+  // the matches, enough of them with the parallax triangulation needs (the angle between q1
+  // and R q2, whatever t is: a camera turning in place has none).
   IVector<mono::MotionHypothesis>& out = *storage_.hypotheses;
   std::size_t keep = 0;
   const std::size_t limit = params_.motion_model == MotionModel::kBestOnly
                                 ? 1u
                                 : static_cast<std::size_t>(params_.max_hypotheses);
+  // A rotation alone explaining as many matches (a hypothesis without parallax, e.g. a
+  // camera turning in place: a false one at the search region's edge can show spurious
+  // parallax) means the translation is not observable yet.
+  int rotation_only = -1;
+  if (initialising) {
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (out[k].Has(mono::kHypothesisDegenerate) || ParallaxInliers(out[k]) < params_.init_min_landmarks) {
+        rotation_only = out[k].inlier_count > rotation_only ? out[k].inlier_count : rotation_only;
+      }
+    }
+  }
   for (std::size_t k = 0; k < out.size() && keep < limit; ++k) {
     if (initialising && (out[k].Has(mono::kHypothesisDegenerate) ||
+                         static_cast<int>(out[k].inlier_count) <= rotation_only ||
+                         out[k].Has(mono::kHypothesisCheiralityFailed) ||
                          static_cast<float>(out[k].inlier_count) <
-                             params_.init_min_inlier_fraction * static_cast<float>(match_count_))) {
+                             params_.init_min_inlier_fraction * static_cast<float>(match_count_) ||
+                         ParallaxInliers(out[k]) < params_.init_min_landmarks)) {
       continue;
     }
     out[keep++] = out[k];

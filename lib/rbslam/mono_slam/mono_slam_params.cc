@@ -40,7 +40,8 @@ Status MonoSlamParams::Validate() const {
   }
   if (max_outlier_streak < 1 || max_outlier_streak > 255 || min_matches < 8 ||
       min_matches > 4096 || min_scale_landmarks < 1 || min_scale_landmarks > 4096 ||
-      reinit_after_failures < 1 || reinit_after_failures > 100000) {
+      reinit_after_failures < 1 || reinit_after_failures > 100000 || init_min_landmarks < 0 ||
+      init_min_landmarks > 64) {
     return Status::InvalidArgument();
   }
   const FrameLocalisation& fl = localisation;

@@ -124,6 +124,9 @@ struct MonoSlamParams {
   /// matches (a false two-view solution explains few of them); none → Degenerate, and the
   /// next key frame retries with a longer baseline [-].
   float init_min_inlier_fraction = 0.5f;
+  /// ... and at least this many of its inliers with min_parallax_rad between the rays (the
+  /// landmarks the new map can triangulate; a camera turning in place has none) [-].
+  std::int32_t init_min_landmarks = 8;
   std::int32_t min_matches = 12;     ///< fewer tracks common with the last key frame → loss [-]
   std::int32_t min_scale_landmarks = 4;  ///< landmarks needed for the scale estimate [-]
   /// After this many consecutive failed key frames the next frame re-initialises [-].

@@ -1,0 +1,196 @@
+// rbslam_mono_synth: writes a synthetic image sequence in the TUM layout (rgb.txt, rgb/*.pgm,
+// groundtruth.txt) for rbslam_mono's tests: a textured background wall and textured boards at
+// 2.5-5 m, ray-cast per pixel (320x240, f = 300 px, principal point (159.5, 119.5)).
+//   --motion static       the same pose in every frame (a static camera)
+//   --motion rotate       turning in place: yaw 0.4°/frame, no translation
+//   --motion slide-rotate sliding sideways 3 cm/frame for the first half, then turning in
+//                         place 0.4°/frame (rotation-dominant after a map exists)
+//   --frames N (default 60), --out DIR (created). Exit 0 ok, 2 bad arguments, 3 write error.
+// Hosted: std:: allowed (examples).
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+#include "rbslam/geometry/se3.h"
+
+namespace {
+
+using rbslam::Se3d;
+using rbslam::So3d;
+using rbslam::Vec3d;
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+constexpr double kF = 300.0;
+constexpr double kCx = 159.5;
+constexpr double kCy = 119.5;
+
+/// A textured rectangle facing the camera (normal along z) at depth z.
+struct Board {
+  double x0, x1, y0, y1, z;
+  std::uint32_t seed;
+  double cell;  ///< texture cell [m]
+};
+
+std::uint32_t Hash(std::int64_t i, std::int64_t j, std::uint32_t seed) {
+  std::uint64_t h = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^
+                    (static_cast<std::uint64_t>(j) + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full ^
+                    seed;
+  h ^= h >> 31;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 27;
+  return static_cast<std::uint32_t>(h >> 24) & 0xFFu;
+}
+
+/// Value noise: bilinear between hashed grey levels on a grid of `cell` metres.
+double Texture(double u, double v, double cell, std::uint32_t seed) {
+  const double a = u / cell;
+  const double b = v / cell;
+  const double fa = std::floor(a);
+  const double fb = std::floor(b);
+  const auto i = static_cast<std::int64_t>(fa);
+  const auto j = static_cast<std::int64_t>(fb);
+  const double s = a - fa;
+  const double t = b - fb;
+  const double v00 = Hash(i, j, seed), v10 = Hash(i + 1, j, seed);
+  const double v01 = Hash(i, j + 1, seed), v11 = Hash(i + 1, j + 1, seed);
+  return (1 - t) * ((1 - s) * v00 + s * v10) + t * ((1 - s) * v01 + s * v11);
+}
+
+std::vector<Board> MakeScene() {
+  std::vector<Board> b;
+  b.push_back({-40, 40, -30, 30, 8.0, 11u, 0.20});  // the wall
+  std::uint32_t seed = 100;
+  for (int k = 0; k < 14; ++k) {
+    const double z = 2.5 + 0.18 * k;
+    const double x = -3.0 + 6.0 * std::fmod(0.37 * k + 0.11, 1.0) + 0.6 * (k % 3);
+    const double y = -1.2 + 2.4 * std::fmod(0.61 * k + 0.3, 1.0);
+    b.push_back({x - 0.45, x + 0.45, y - 0.35, y + 0.35, z, seed++, 0.06});
+  }
+  return b;
+}
+
+void Render(const std::vector<Board>& scene, const Se3d& world_T_camera, std::uint8_t* img) {
+  const Vec3d c = world_T_camera.translation();
+  const So3d& R = world_T_camera.rotation();
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const Vec3d d = R * Vec3d((x - kCx) / kF, (y - kCy) / kF, 1.0);
+      double best = 1e300;
+      double grey = 0.0;
+      for (const Board& b : scene) {
+        if (!(d.z() > 1e-9)) continue;
+        const double lambda = (b.z - c.z()) / d.z();
+        if (lambda <= 0 || lambda >= best) continue;
+        const double px = c.x() + lambda * d.x();
+        const double py = c.y() + lambda * d.y();
+        if (px < b.x0 || px > b.x1 || py < b.y0 || py > b.y1) continue;
+        best = lambda;
+        grey = 0.7 * Texture(px, py, b.cell, b.seed) + 0.3 * Texture(px, py, 4.0 * b.cell, b.seed + 7);
+      }
+      img[y * kWidth + x] = static_cast<std::uint8_t>(std::fmin(255.0, std::fmax(0.0, grey)));
+    }
+  }
+}
+
+Se3d Pose(const std::string& motion, int k, int frames) {
+  const double deg = 0.017453292519943295;
+  if (motion == "static") return Se3d();
+  if (motion == "rotate") return Se3d(So3d::Exp(Vec3d(0, 0.4 * deg * k, 0)), Vec3d::Zero());
+  const int half = frames / 2;  // slide-rotate
+  const int slide = k < half ? k : half;
+  const int turn = k < half ? 0 : k - half;
+  return Se3d(So3d::Exp(Vec3d(0, 0.4 * deg * turn, 0)), Vec3d(0.03 * slide, 0, 0));
+}
+
+/// mkdir -p.
+bool MakeDirs(const std::string& dir) {
+  for (std::size_t pos = 1; pos <= dir.size(); ++pos) {
+    if (pos < dir.size() && dir[pos] != '/') continue;
+    if (mkdir(dir.substr(0, pos).c_str(), 0755) != 0 && errno != EEXIST) return false;
+  }
+  return true;
+}
+
+bool WritePgm(const std::string& path, const std::uint8_t* img) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return false;
+  std::fprintf(f, "P5\n%d %d\n255\n", kWidth, kHeight);
+  const bool ok = std::fwrite(img, 1, kWidth * kHeight, f) == static_cast<std::size_t>(kWidth * kHeight);
+  return std::fclose(f) == 0 && ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string motion = "static";
+  std::string out;
+  long frames = 60;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has = i + 1 < argc;
+    if (a == "--motion" && has) {
+      motion = argv[++i];
+    } else if (a == "--out" && has) {
+      out = argv[++i];
+    } else if (a == "--frames" && has) {
+      char* end = nullptr;
+      frames = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || frames < 2 || frames > 10000) {
+        std::fprintf(stderr, "rbslam_mono_synth: --frames needs an integer in 2..10000\n");
+        return 2;
+      }
+    } else if (a == "--help") {
+      std::printf("usage: rbslam_mono_synth --out DIR [--motion static|rotate|slide-rotate] [--frames N]\n");
+      return 0;
+    } else {
+      std::fprintf(stderr, "rbslam_mono_synth: unknown or incomplete option '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  if (out.empty() || (motion != "static" && motion != "rotate" && motion != "slide-rotate")) {
+    std::fprintf(stderr, "rbslam_mono_synth: needs --out DIR and --motion static|rotate|slide-rotate\n");
+    return 2;
+  }
+  if (!MakeDirs(out + "/rgb")) {
+    std::fprintf(stderr, "rbslam_mono_synth: cannot create %s/rgb\n", out.c_str());
+    return 3;
+  }
+  FILE* list = std::fopen((out + "/rgb.txt").c_str(), "w");
+  FILE* gt = std::fopen((out + "/groundtruth.txt").c_str(), "w");
+  if (list == nullptr || gt == nullptr) {
+    std::fprintf(stderr, "rbslam_mono_synth: cannot write in %s\n", out.c_str());
+    return 3;
+  }
+  std::fprintf(list, "# rbslam_mono_synth --motion %s: timestamp filename\n", motion.c_str());
+  std::fprintf(gt, "# rbslam_mono_synth: timestamp tx ty tz qx qy qz qw (camera-to-world)\n");
+  const std::vector<Board> scene = MakeScene();
+  std::vector<std::uint8_t> img(kWidth * kHeight);
+  bool ok = true;
+  for (int k = 0; k < frames; ++k) {
+    const double t = k / 30.0;
+    const Se3d pose = Pose(motion, k, static_cast<int>(frames));
+    if (k == 0 || motion != "static") Render(scene, pose, img.data());
+    char name[64];
+    std::snprintf(name, sizeof name, "rgb/%05d.pgm", k);
+    ok = WritePgm(out + "/" + name, img.data()) && ok;
+    std::fprintf(list, "%.6f %s\n", t, name);
+    const auto q = pose.rotation().quaternion();
+    std::fprintf(gt, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t, pose.translation().x(),
+                 pose.translation().y(), pose.translation().z(), q.x(), q.y(), q.z(), q.w());
+  }
+  ok = std::fclose(list) == 0 && ok;
+  ok = std::fclose(gt) == 0 && ok;
+  if (!ok) {
+    std::fprintf(stderr, "rbslam_mono_synth: write error in %s\n", out.c_str());
+    return 3;
+  }
+  std::printf("rbslam_mono_synth: %ld frames (%s) in %s\n", frames, motion.c_str(), out.c_str());
+  return 0;
+}
