@@ -27,11 +27,13 @@ constexpr int kExitArgs = 2;
 constexpr int kExitData = 3;
 constexpr int kExitNoInit = 4;
 
-// Capacities: EuRoC's 752x480 fits; the filter takes at most 64 observations per frame.
+// Capacities: EuRoC's 752x480 fits; up to 200 tracks per frame (the pose search takes 64 of
+// them, evenly thinned; the weights, the landmarks and the frame poses use all of them).
 constexpr std::int32_t kMaxWidth = 768;
 constexpr std::int32_t kMaxHeight = 576;
-constexpr int kFeatures = 64;
-using Config = mono_slam::MonoSlamConfig<64, kFeatures, 256, 8192, 4096, 8>;
+constexpr int kFeatures = 200;
+constexpr int kDefaultFeatures = 150;  // README: the sweep over 64..200 on Tsukuba
+using Config = mono_slam::MonoSlamConfig<64, kFeatures, 512, 16384, 4096, 8>;
 using Tracker = vision::FeatureTracker<kFeatures, kMaxWidth, kMaxHeight, 4>;
 
 enum class Input { kNone, kTsukuba, kImages, kTum, kEuroc, kDevice };
@@ -55,7 +57,7 @@ struct Options {
   int loops = 1;            // play the sequence this many times (capacity test)
   std::uint64_t seed = 1;
   std::string out = ".";
-  int features = kFeatures;
+  int features = kDefaultFeatures;
   float pixel_sigma = 1.0f;  // the filter's default is 0.5 px (simulation); see README
   float parallax = -1.0f;       // automatic key frames: parallax proxy [rad] (-1: default)
   float init_parallax = -1.0f;  // [rad]

@@ -50,7 +50,7 @@ void Usage(FILE* f) {
       "  --parallax R       automatic key frames: parallax proxy [rad] (default 0.025)\n"
       "  --init-parallax R  automatic: parallax to initialise [rad] (default 0.04)\n"
       "  --particles N      1..64 (default 20)\n"
-      "  --features N       tracker target, 8..64 (default 64)\n"
+      "  --features N       tracker target, 8..200 (default 150)\n"
       "  --pixel-sigma S    feature noise [px] (default 1.0; the filter's own default 0.5)\n"
       "  --search MODE      c2f (coarse-to-fine pose search, default), full (the whole\n"
       "                     rotation grid) or ransac (single hypothesis: 8-point RANSAC,\n"
@@ -183,7 +183,7 @@ int ParseArgs(int argc, char** argv, Options* o) {
       if (!integer(1, Config::kParticles, &n)) return bad(" needs an integer in 1..64", a);
       o->particles = static_cast<int>(n);
     } else if (std::strcmp(a, "--features") == 0) {
-      if (!integer(8, kFeatures, &n)) return bad(" needs an integer in 8..64", a);
+      if (!integer(8, kFeatures, &n)) return bad(" needs an integer in 8..200", a);
       o->features = static_cast<int>(n);
     } else if (std::strcmp(a, "--seed") == 0) {
       if (!integer(0, 2147483647L, &n)) return bad(" needs an integer >= 0", a);

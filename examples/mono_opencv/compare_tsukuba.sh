@@ -28,9 +28,14 @@ fi
 mkdir -p "$out" || exit 3
 
 RUNS=(
-  "rbslam_mono|examples/mono_cli/rbslam_mono|"
+  "rbslam_mono 20 particles, c2f|examples/mono_cli/rbslam_mono|"
+  "rbslam_mono 8 particles, c2f|examples/mono_cli/rbslam_mono|--particles 8"
+  "rbslam_mono 20 particles, full grid|examples/mono_cli/rbslam_mono|--search full"
+  "rbslam_mono 20 particles, RANSAC-8pt|examples/mono_cli/rbslam_mono|--search ransac"
   "rbslam_mono_opencv|examples/mono_opencv/rbslam_mono_opencv|"
 )
+# rbslam_mono runs once per seed (SEEDS, default "1 2 3"); the OpenCV baseline has no seed.
+read -r -a SEED_LIST <<< "${SEEDS:-1 2 3}"
 RESOLUTIONS=("640x480|" "320x240|--half")
 
 # First match of an extended regex's group 1 in a file ("" if none).
@@ -46,9 +51,18 @@ for res in "${RESOLUTIONS[@]}"; do
   res_name=${res%%|*}
   res_opt=${res#*|}
   for run in "${RUNS[@]}"; do
-    IFS='|' read -r label prog opts <<< "$run"
+    IFS='|' read -r base_label prog base_opts <<< "$run"
+    seeds=("${SEED_LIST[@]}")
+    [[ "$prog" == *rbslam_mono_opencv ]] && seeds=("")
+    for seed in "${seeds[@]}"; do
+    label=$base_label
+    opts=$base_opts
+    if [[ -n "$seed" ]]; then
+      label="$base_label, seed $seed"
+      opts="$base_opts --seed $seed"
+    fi
     exe=$build/$prog
-    dir=$out/${label}_${res_name}
+    dir=$out/$(echo "${label}_${res_name}" | tr -c 'A-Za-z0-9_.\n-' '_')
     mkdir -p "$dir"
     log=$dir/run.log
     if [[ ! -x "$exe" ]]; then
@@ -88,6 +102,7 @@ for res in "${RESOLUTIONS[@]}"; do
     else
       echo "$rows"
     fi
+    done
   done
 done
 echo
