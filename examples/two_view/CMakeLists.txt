@@ -24,7 +24,7 @@ if(RBSLAM_BUILD_TESTS)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
   endfunction()
   # Good inputs: the best hypothesis must match the truth written in the fixture header.
-  rbslam_two_view_case(good 0 "expect rpy .*: ok"
+  rbslam_two_view_case(good 0 "expect rpy .*: ok; any within tolerance: 0"
     ${_data}/two_view_good.txt ${_cam} --expect-rpy 2 -3 5)
   rbslam_two_view_case(good_candidates 0 "step-3 candidates \\(grid rotations"
     ${_data}/two_view_good.txt ${_cam} --candidates)
@@ -39,8 +39,9 @@ if(RBSLAM_BUILD_TESTS)
     ${_data}/two_view_distorted.txt ${_cam} --k1 -0.2 --k2 0.05 --p1 0.001 --p2 -0.001
     --expect-rpy -4 1 -6)
   # The check mode itself can fail: a wrong expected yaw gives exit 5.
-  rbslam_two_view_case(wrong_check 5 "NOT MET"
+  rbslam_two_view_case(wrong_check 5 "NOT MET; any within tolerance: none"
     ${_data}/two_view_good.txt ${_cam} --expect-rpy 2 -3 9)
+  rbslam_two_view_case(help 0 "at-edge .*boundary of the search region" --help)
   # Bad inputs: non-zero exit and a message naming the file and line.
   rbslam_two_view_case(bad_parse 2 "two_view_bad_parse.txt:4: expected 4 numbers"
     ${_data}/two_view_bad_parse.txt ${_cam})

@@ -17,9 +17,14 @@
 //   --outlier-px PX              step-5 outlier threshold, pixels (1.5; uses fx)
 //   --candidates                 also print the raw step-3 candidates (grid rotations)
 //   --expect-rpy R P Y           check mode: exit 5 unless the best hypothesis has these
-//   --expect-tol-deg D             roll, pitch, yaw [deg] within D (1)
+//   --expect-tol-deg D             roll, pitch, yaw [deg] within D (1); also prints which
+//                                  hypotheses (of all, not only the best) are within D
 // Exit status: 0 ok; 1 usage; 2 bad input file; 3 no hypothesis; 4 search error;
-// 5 --expect-rpy not met.
+// 5 --expect-rpy not met (by the best hypothesis).
+// Flags of a hypothesis (README.md): degenerate = pure rotation, t not estimated (printed 0);
+// low-parallax = median inlier parallax < 1 deg, t poorly conditioned; at-edge = the grid
+// rotation it came from lies on the search region's boundary (the truth may be outside:
+// widen --range-deg or recentre with --gyro); refined = the nonlinear refinement converged.
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -68,7 +73,16 @@ void Usage() {
                "         [--coarse-to-fine] [--gyro RX RY RZ (deg)] [--h1 V]\n"
                "         [--max-hypotheses N] [--outlier-px PX] [--candidates]\n"
                "         [--expect-rpy R P Y [--expect-tol-deg D]]\n"
-               "MATCHES.txt: one 'x1 y1 x2 y2' pixel match per line, '#' comments, 5..64 lines\n");
+               "MATCHES.txt: one 'x1 y1 x2 y2' pixel match per line, '#' comments, 5..64 lines\n"
+               "Output: one line per hypothesis, best (lowest robust cost) first; flags:\n"
+               "  degenerate    pure rotation: the inliers are explained by R alone, t is not\n"
+               "                estimated (printed as 0)\n"
+               "  low-parallax  median inlier parallax below 1 deg: t is poorly conditioned\n"
+               "  at-edge       found on the boundary of the search region: the true rotation\n"
+               "                may lie outside (widen --range-deg or recentre with --gyro)\n"
+               "  refined       the nonlinear refinement ran and converged\n"
+               "--expect-rpy: exit 5 unless the best hypothesis is within the tolerance; it also\n"
+               "prints the hypotheses within it ('any within tolerance: 0 3' or 'none').\n");
 }
 
 /// Parses a whole argument as a finite float.
@@ -310,7 +324,8 @@ int main(int argc, char** argv) {
               !o.coarse_to_fine ? "full grid"
                                 : (wide ? "coarse-to-fine, Balanced()" : "coarse-to-fine"));
   if (status == rbslam::Status::NotFound()) {
-    std::printf("# no hypothesis: the best vote is below the minimum score (all outliers?)\n");
+    std::printf("# no hypothesis: no vote reached the minimum score, or no refined hypothesis "
+                "kept %u inliers (all outliers?)\n", static_cast<unsigned>(config.min_inliers));
     return 3;
   }
   if (!status.ok()) {
@@ -350,18 +365,26 @@ int main(int argc, char** argv) {
   }
   if (o.expect) {
     if (g_out.empty()) return 5;
-    const Vec3f rpy = g_out[0].camera1_R_camera2.ToRollPitchYaw() * kRadToDeg;
-    bool within = true;
-    for (int k = 0; k < 3; ++k) {
-      float d = std::fabs(rpy(k) - o.expect_rpy_deg(k));
-      if (d > 180.0f) d = 360.0f - d;
-      within = within && d <= o.expect_tol_deg;
+    auto within_tolerance = [&o](const MotionHypothesis& h) {
+      const Vec3f rpy = h.camera1_R_camera2.ToRollPitchYaw() * kRadToDeg;
+      bool within = true;
+      for (int k = 0; k < 3; ++k) {
+        float d = std::fabs(rpy(k) - o.expect_rpy_deg(k));
+        if (d > 180.0f) d = 360.0f - d;
+        within = within && d <= o.expect_tol_deg;
+      }
+      return within;
+    };
+    const bool within = within_tolerance(g_out[0]);
+    std::string any;
+    for (std::size_t k = 0; k < g_out.size(); ++k) {
+      if (within_tolerance(g_out[k])) any += " " + std::to_string(k);
     }
-    std::printf("# expect rpy %+.2f %+.2f %+.2f +- %.2f deg: %s\n",
+    std::printf("# expect rpy %+.2f %+.2f %+.2f +- %.2f deg: %s; any within tolerance:%s\n",
                 static_cast<double>(o.expect_rpy_deg.x()),
                 static_cast<double>(o.expect_rpy_deg.y()),
                 static_cast<double>(o.expect_rpy_deg.z()), static_cast<double>(o.expect_tol_deg),
-                within ? "ok" : "NOT MET");
+                within ? "ok" : "NOT MET", any.empty() ? " none" : any.c_str());
     if (!within) return 5;
   }
   return 0;
