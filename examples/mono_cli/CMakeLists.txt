@@ -75,6 +75,24 @@ if(RBSLAM_BUILD_TESTS)
     "segments 1, failed key frames 0.*ATE \\(Sim\\(3\\), [4-8][0-9] frames\\): rmse [0-9.]+ cm = [0-3]\\.[0-9]+ %")
   rbslam_mono_synth_case(loop_three_times slide-rotate 0
     "frames 240 .*ATE \\(Sim\\(3\\), [0-9]+ frames\\)" --loop 3)
+  # EuRoC layout with an IMU: a camera sliding while its yaw swings ±16° (up to 3.4°/frame);
+  # the gyro prior (--gyro) keeps the search region on the rotation (measured 1.1 % ATE with
+  # it, 8.0 % without).
+  add_test(NAME mono_cli_synth_wobble_data
+           COMMAND rbslam_mono_synth --motion wobble --frames 90 --euroc --out ${_synth}/wobble)
+  set_tests_properties(mono_cli_synth_wobble_data PROPERTIES FIXTURES_SETUP synth_wobble)
+  function(rbslam_mono_euroc_case name expect_rc regex)
+    add_test(NAME mono_cli_${name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_mono_cli>
+                     "-DARGS=--euroc;${_synth}/wobble;--quiet;--out;${_synth}/out_${name};${ARGN}"
+                     -DEXPECT_RC=${expect_rc} "-DREGEX=${regex}"
+                     -P ${PROJECT_SOURCE_DIR}/examples/two_view/check_cli.cmake)
+    set_tests_properties(mono_cli_${name} PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED synth_wobble)
+  endfunction()
+  rbslam_mono_euroc_case(euroc_gyro 0
+    "segments 1, failed key frames 0.*ATE \\(Sim\\(3\\), [0-9]+ frames\\): rmse [0-9.]+ cm = [01]\\.[0-9]+ %" --gyro)
+  rbslam_mono_euroc_case(euroc_no_gyro 0 "ATE \\(Sim\\(3\\), [0-9]+ frames\\)")
+  rbslam_mono_case(gyro_needs_imu 2 "--gyro needs an IMU stream" --tsukuba /nonexistent --gyro)
   # Real data (../shared/data): 40 frames of Tsukuba at 320x240.
   set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba)
   if(EXISTS ${_tsukuba}/frame_00000.jpg)

@@ -10,6 +10,7 @@
 
 #include "mono_eval/trajectory_io.h"
 #include "rbslam/mono_slam/mono_slam.h"
+#include "rbslam/port_file/euroc_source.h"
 #include "rbslam/port_file/frame_source.h"
 #include "rbslam/port_file/image_sequence.h"
 #include "rbslam/port_file/trajectory_reader.h"
@@ -55,6 +56,7 @@ struct Options {
   float ransac_threshold_px = 1.0f;
   bool frame_poses = true;  // localise the frames between key frames
   int loops = 1;            // play the sequence this many times (capacity test)
+  bool gyro = false;        // EuRoC: the integrated gyro as the search's rotation prior
   std::uint64_t seed = 1;
   std::string out = ".";
   int features = kDefaultFeatures;
@@ -81,7 +83,15 @@ struct InputData {
   std::vector<port_file::StampedPose> gt;  // world_T_camera
   bool gt_camera_axes = false;       // ground-truth world in camera axes (y down, z forward)
   std::string name;
+  std::vector<port_file::ImuSample> imu;  // --gyro: the IMU stream (EuRoC)
+  Mat3d body_R_camera = Mat3d::Identity();  // T_BS's rotation
 };
+
+/// The camera's rotation from t0 to t1 [s] from the gyro samples (body rates, rotated into the
+/// camera by body_R_camera), integrated piecewise constant over the samples' intervals:
+/// camera(t0)_R_camera(t1). False when the samples do not cover [t0, t1].
+bool IntegrateGyro(const std::vector<port_file::ImuSample>& imu, const Mat3d& body_R_camera,
+                   double t0, double t1, std::size_t* cursor, So3f* out);
 /// Opens o.path as o.input; returns kExitOk, kExitArgs or kExitData (message printed).
 int OpenInput(const Options& o, InputData* in);
 

@@ -104,6 +104,14 @@ int OpenInput(const Options& o, InputData* in) {
         std::fprintf(stderr, "rbslam_mono: warning: no readable EuRoC ground truth\n");
         in->gt.clear();
       }
+      if (o.gyro) {
+        port_file::ReadError e;
+        const Status is = port_file::ReadEurocImu(s->imu_path().c_str(), &in->imu, &e);
+        if (!is.ok() || in->imu.size() < 2) {
+          return fail("--gyro: cannot read the IMU of", e, is.ok() ? Status::NotFound() : is);
+        }
+        in->body_R_camera = s->camera_info().body_T_camera.rotation().matrix();
+      }
       break;
     }
     case Input::kDevice: {
@@ -151,6 +159,29 @@ bool MakeDir(const std::string& dir) {
       return false;
     }
   }
+  return true;
+}
+
+bool IntegrateGyro(const std::vector<port_file::ImuSample>& imu, const Mat3d& body_R_camera,
+                   double t0, double t1, std::size_t* cursor, So3f* out) {
+  if (imu.size() < 2 || !(t1 >= t0) || t0 < imu.front().timestamp_s || t1 > imu.back().timestamp_s) {
+    return false;
+  }
+  std::size_t i = *cursor < imu.size() ? *cursor : 0;
+  if (imu[i].timestamp_s > t0) i = 0;
+  while (i + 1 < imu.size() && imu[i + 1].timestamp_s <= t0) ++i;
+  *cursor = i;
+  // body(t0)_R_body(t1): the rate of sample i holds over [t_i, t_i+1).
+  So3d body;
+  double t = t0;
+  while (t < t1 && i + 1 < imu.size()) {
+    const double end = imu[i + 1].timestamp_s < t1 ? imu[i + 1].timestamp_s : t1;
+    body = body * So3d::Exp(imu[i].gyro_rad_s * (end - t));
+    t = end;
+    if (end >= imu[i + 1].timestamp_s) ++i;
+  }
+  const So3d body_R_cam = So3d::FromMatrix(body_R_camera);
+  *out = (body_R_cam.Inverse() * body * body_R_cam).cast<float>();
   return true;
 }
 

@@ -175,6 +175,9 @@ int main(int argc, char** argv) {
   double pass_offset_s = 0.0;    // added to the source's timestamps in this pass
   double first_raw_s = 0.0, last_raw_s = 0.0;
   std::vector<double> pass_offsets{0.0};
+  double previous_raw_s = -1e300;  // --gyro: the previous frame's source timestamp
+  std::size_t imu_cursor = 0;
+  std::int64_t gyro_gaps = 0;      // frames the IMU did not cover
 
   while (o.max_frames < 0 || frames < o.max_frames) {
     port_file::Frame frame;
@@ -243,8 +246,15 @@ int main(int argc, char** argv) {
       obs.push_back({f.id, f.pixel});
       if (f.age == 0) ++fresh;
     }
-    const Status fs =
-        g_slam.AddFrame(Span<const TrackObservation>(obs.data(), obs.size()), ts);
+    // --gyro: the camera's rotation since the previous frame (none at a pass's first frame).
+    So3f gyro;
+    const bool have_gyro = !in.imu.empty() && frames > 0 && frame.timestamp_s > previous_raw_s &&
+                           IntegrateGyro(in.imu, in.body_R_camera, previous_raw_s,
+                                         frame.timestamp_s, &imu_cursor, &gyro);
+    if (!in.imu.empty() && !have_gyro && frames > 0) ++gyro_gaps;
+    previous_raw_s = frame.timestamp_s;
+    const Status fs = g_slam.AddFrame(Span<const TrackObservation>(obs.data(), obs.size()), ts,
+                                      have_gyro ? &gyro : nullptr);
     const double c2 = ThreadCpuS();
     const std::uint64_t t1 = NowNs();
     cpu_track += c1 - c0;

@@ -59,6 +59,8 @@ void Usage(FILE* f) {
       "  --ransac-threshold PX  RANSAC inlier threshold [px] (default 1.0)\n"
       "  --no-frame-poses   key frames only (default: every frame localised in the map)\n"
       "  --loop K           play the sequence K times (1..100; a capacity test)\n"
+      "  --gyro             EuRoC: the gyro integrated between frames (imu0, rotated by\n"
+      "                     T_BS) centres the rotation search (default: constant velocity)\n"
       "  --min-inlier-fraction F  map-consistency check: a key frame fails when its best\n"
       "                     candidate has fewer landmarks in the gate (default 0.3; 0 = off)\n"
       "  --seed S           filter seed (default 1)\n"
@@ -163,6 +165,8 @@ int ParseArgs(int argc, char** argv, Options* o) {
     } else if (std::strcmp(a, "--ransac-threshold") == 0) {
       if (!number(&d, nullptr) || !(d > 0) || d > 100) return bad(" needs a number in (0, 100]", a);
       o->ransac_threshold_px = static_cast<float>(d);
+    } else if (std::strcmp(a, "--gyro") == 0) {
+      o->gyro = true;
     } else if (std::strcmp(a, "--no-frame-poses") == 0) {
       o->frame_poses = false;
     } else if (std::strcmp(a, "--loop") == 0) {
@@ -219,6 +223,10 @@ int ParseArgs(int argc, char** argv, Options* o) {
   }
   if (!o->timestamps.empty() && o->input != Input::kImages) {
     std::fprintf(stderr, "rbslam_mono: --timestamps only applies to --images\n");
+    return kExitArgs;
+  }
+  if (o->gyro && o->input != Input::kEuroc) {
+    std::fprintf(stderr, "rbslam_mono: --gyro needs an IMU stream (--euroc)\n");
     return kExitArgs;
   }
   if (o->loops > 1 && o->input == Input::kDevice) {

@@ -1,10 +1,15 @@
-// rbslam_mono_synth: writes a synthetic image sequence in the TUM layout (rgb.txt, rgb/*.pgm,
-// groundtruth.txt) for rbslam_mono's tests: a textured background wall and textured boards at
-// 2.5-5 m, ray-cast per pixel (320x240, f = 300 px, principal point (159.5, 119.5)).
+// rbslam_mono_synth: writes a synthetic image sequence for rbslam_mono's tests: a textured
+// background wall and textured boards at 2.5-5 m, ray-cast per pixel (320x240, f = 300 px,
+// principal point (159.5, 119.5), 30 Hz), in the TUM layout (rgb.txt, rgb/*.pgm,
+// groundtruth.txt) or with --euroc in the EuRoC/ASL layout (mav0/cam0 with sensor.yaml — the
+// camera turned against the IMU body — imu0 at 200 Hz with the exact gyro, ground truth).
 //   --motion static       the same pose in every frame (a static camera)
 //   --motion rotate       turning in place: yaw 0.4°/frame, no translation
 //   --motion slide-rotate sliding sideways 3 cm/frame for the first half, then turning in
 //                         place 0.4°/frame (rotation-dominant after a map exists)
+//   --motion wobble       sliding sideways 3 cm/frame while the yaw swings ±16° with a
+//                         30-frame period (up to 3.4°/frame: the rotation between key frames
+//                         leaves a constant-velocity search region; a gyro prior follows it)
 //   --frames N (default 60), --out DIR (created). Exit 0 ok, 2 bad arguments, 3 write error.
 // Hosted: std:: allowed (examples).
 #include <cerrno>
@@ -99,14 +104,44 @@ void Render(const std::vector<Board>& scene, const Se3d& world_T_camera, std::ui
   }
 }
 
-Se3d Pose(const std::string& motion, int k, int frames) {
-  const double deg = 0.017453292519943295;
+constexpr double kDeg = 0.017453292519943295;
+constexpr double kWobbleAmplitude = 16.0 * kDeg;  ///< [rad]
+constexpr double kWobblePeriod = 30.0;           ///< [frames]
+
+/// Pose at (fractional) frame u: world_T_camera.
+Se3d Pose(const std::string& motion, double u, int frames) {
+  const double deg = kDeg;
   if (motion == "static") return Se3d();
-  if (motion == "rotate") return Se3d(So3d::Exp(Vec3d(0, 0.4 * deg * k, 0)), Vec3d::Zero());
-  const int half = frames / 2;  // slide-rotate
-  const int slide = k < half ? k : half;
-  const int turn = k < half ? 0 : k - half;
+  if (motion == "rotate") return Se3d(So3d::Exp(Vec3d(0, 0.4 * deg * u, 0)), Vec3d::Zero());
+  if (motion == "wobble") {
+    const double yaw = kWobbleAmplitude * std::sin(2.0 * M_PI * u / kWobblePeriod);
+    return Se3d(So3d::Exp(Vec3d(0, yaw, 0)), Vec3d(0.03 * u, 0, 0));
+  }
+  const double half = frames / 2;  // slide-rotate
+  const double slide = u < half ? u : half;
+  const double turn = u < half ? 0 : u - half;
   return Se3d(So3d::Exp(Vec3d(0, 0.4 * deg * turn, 0)), Vec3d(0.03 * slide, 0, 0));
+}
+
+/// Angular rate of the camera in camera axes at frame u [rad/s] (every motion turns about
+/// the camera's y axis, which stays fixed).
+Vec3d CameraRate(const std::string& motion, double u, int frames) {
+  const double fps = 30.0;
+  if (motion == "rotate") return Vec3d(0, 0.4 * kDeg * fps, 0);
+  if (motion == "wobble") {
+    return Vec3d(0, kWobbleAmplitude * 2.0 * M_PI / kWobblePeriod * std::cos(2.0 * M_PI * u / kWobblePeriod) * fps, 0);
+  }
+  if (motion == "slide-rotate" && u >= frames / 2) return Vec3d(0, 0.4 * kDeg * fps, 0);
+  return Vec3d::Zero();
+}
+
+// The camera in the IMU body: x_body = R_BC x_cam (the EuRoC cam0 arrangement, a quarter turn).
+const double kBodyRCamera[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+
+rbslam::Mat3d BodyRCamera() {
+  rbslam::Mat3d r;
+  for (int i = 0; i < 9; ++i) r(i / 3, i % 3) = kBodyRCamera[i];
+  return r;
 }
 
 /// mkdir -p.
@@ -126,12 +161,86 @@ bool WritePgm(const std::string& path, const std::uint8_t* img) {
   return std::fclose(f) == 0 && ok;
 }
 
+/// The EuRoC/ASL layout: mav0/cam0/{data/*.pgm, data.csv, sensor.yaml}, mav0/imu0/data.csv
+/// (200 Hz, exact gyro in body axes), mav0/state_groundtruth_estimate0/data.csv (world_T_body).
+int WriteEuroc(const std::string& out, const std::string& motion, int frames) {
+  const std::string mav0 = out + "/mav0";
+  if (!MakeDirs(mav0 + "/cam0/data") || !MakeDirs(mav0 + "/imu0") ||
+      !MakeDirs(mav0 + "/state_groundtruth_estimate0")) {
+    std::fprintf(stderr, "rbslam_mono_synth: cannot create %s\n", mav0.c_str());
+    return 3;
+  }
+  FILE* yaml = std::fopen((mav0 + "/cam0/sensor.yaml").c_str(), "w");
+  FILE* list = std::fopen((mav0 + "/cam0/data.csv").c_str(), "w");
+  FILE* imu = std::fopen((mav0 + "/imu0/data.csv").c_str(), "w");
+  FILE* gt = std::fopen((mav0 + "/state_groundtruth_estimate0/data.csv").c_str(), "w");
+  if (yaml == nullptr || list == nullptr || imu == nullptr || gt == nullptr) {
+    std::fprintf(stderr, "rbslam_mono_synth: cannot write in %s\n", mav0.c_str());
+    return 3;
+  }
+  const rbslam::Mat3d R_bc = BodyRCamera();
+  std::fprintf(yaml, "sensor_type: camera\ncomment: rbslam_mono_synth --motion %s\nT_BS:\n  cols: 4\n  rows: 4\n  data: [",
+               motion.c_str());
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const double v = i < 3 && j < 3 ? R_bc(i, j) : (i == j ? 1.0 : 0.0);
+      std::fprintf(yaml, "%g%s", v, i == 3 && j == 3 ? "]\n" : ", ");
+    }
+  }
+  std::fprintf(yaml, "rate_hz: 30\nresolution: [%d, %d]\ncamera_model: pinhole\n"
+               "intrinsics: [%g, %g, %g, %g]\ndistortion_model: radial-tangential\n"
+               "distortion_coefficients: [0, 0, 0, 0]\n", kWidth, kHeight, kF, kF, kCx, kCy);
+  std::fprintf(list, "#timestamp [ns],filename\n");
+  std::fprintf(imu, "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+               "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
+  std::fprintf(gt, "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
+               "q_RS_y [], q_RS_z [], v x y z, bw x y z, ba x y z\n");
+  const std::int64_t t0_ns = 1000000000;  // 1 s
+  const std::int64_t frame_ns = 33333333;
+  const Se3d body_T_camera(So3d::FromMatrix(R_bc), Vec3d::Zero());
+  // The IMU from 0.1 s before the first frame to 0.1 s after the last, every 5 ms.
+  for (std::int64_t t = t0_ns - 100000000; t <= t0_ns + frames * frame_ns + 100000000; t += 5000000) {
+    const double u = static_cast<double>(t - t0_ns) / static_cast<double>(frame_ns);
+    const Vec3d w = R_bc * CameraRate(motion, u, frames);
+    std::fprintf(imu, "%lld,%.12g,%.12g,%.12g,0,0,9.81\n", static_cast<long long>(t), w.x(), w.y(), w.z());
+  }
+  const std::vector<Board> scene = MakeScene();
+  std::vector<std::uint8_t> img(kWidth * kHeight);
+  bool ok = true;
+  for (int k = 0; k < frames; ++k) {
+    const std::int64_t t = t0_ns + k * frame_ns;
+    const Se3d pose = Pose(motion, k, frames);
+    if (k == 0 || motion != "static") Render(scene, pose, img.data());
+    char name[64];
+    std::snprintf(name, sizeof name, "%lld.pgm", static_cast<long long>(t));
+    ok = WritePgm(mav0 + "/cam0/data/" + name, img.data()) && ok;
+    std::fprintf(list, "%lld,%s\n", static_cast<long long>(t), name);
+    const Se3d world_T_body = pose * body_T_camera.Inverse();
+    const auto q = world_T_body.rotation().quaternion();
+    std::fprintf(gt, "%lld,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0,0,0,0,0,0,0,0\n",
+                 static_cast<long long>(t), world_T_body.translation().x(),
+                 world_T_body.translation().y(), world_T_body.translation().z(), q.w(), q.x(),
+                 q.y(), q.z());
+  }
+  ok = std::fclose(yaml) == 0 && ok;
+  ok = std::fclose(list) == 0 && ok;
+  ok = std::fclose(imu) == 0 && ok;
+  ok = std::fclose(gt) == 0 && ok;
+  if (!ok) {
+    std::fprintf(stderr, "rbslam_mono_synth: write error in %s\n", mav0.c_str());
+    return 3;
+  }
+  std::printf("rbslam_mono_synth: %d frames (%s, EuRoC layout) in %s\n", frames, motion.c_str(), out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string motion = "static";
   std::string out;
   long frames = 60;
+  bool euroc = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -146,18 +255,23 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "rbslam_mono_synth: --frames needs an integer in 2..10000\n");
         return 2;
       }
+    } else if (a == "--euroc") {
+      euroc = true;
     } else if (a == "--help") {
-      std::printf("usage: rbslam_mono_synth --out DIR [--motion static|rotate|slide-rotate] [--frames N]\n");
+      std::printf("usage: rbslam_mono_synth --out DIR [--motion static|rotate|slide-rotate|wobble] "
+                  "[--frames N] [--euroc]\n");
       return 0;
     } else {
       std::fprintf(stderr, "rbslam_mono_synth: unknown or incomplete option '%s'\n", a.c_str());
       return 2;
     }
   }
-  if (out.empty() || (motion != "static" && motion != "rotate" && motion != "slide-rotate")) {
-    std::fprintf(stderr, "rbslam_mono_synth: needs --out DIR and --motion static|rotate|slide-rotate\n");
+  if (out.empty() || (motion != "static" && motion != "rotate" && motion != "slide-rotate" &&
+                      motion != "wobble")) {
+    std::fprintf(stderr, "rbslam_mono_synth: needs --out DIR and --motion static|rotate|slide-rotate|wobble\n");
     return 2;
   }
+  if (euroc) return WriteEuroc(out, motion, static_cast<int>(frames));
   if (!MakeDirs(out + "/rgb")) {
     std::fprintf(stderr, "rbslam_mono_synth: cannot create %s/rgb\n", out.c_str());
     return 3;
@@ -175,7 +289,7 @@ int main(int argc, char** argv) {
   bool ok = true;
   for (int k = 0; k < frames; ++k) {
     const double t = k / 30.0;
-    const Se3d pose = Pose(motion, k, static_cast<int>(frames));
+    const Se3d pose = Pose(motion, static_cast<double>(k), static_cast<int>(frames));
     if (k == 0 || motion != "static") Render(scene, pose, img.data());
     char name[64];
     std::snprintf(name, sizeof name, "rgb/%05d.pgm", k);
