@@ -57,6 +57,7 @@ struct Options {
   bool frame_poses = true;  // localise the frames between key frames
   int loops = 1;            // play the sequence this many times (capacity test)
   bool gyro = false;        // EuRoC: the integrated gyro as the search's rotation prior
+  bool refined = true;      // the map-refined proposal (false: the paper's motion proposal)
   std::uint64_t seed = 1;
   std::string out = ".";
   int features = kDefaultFeatures;
@@ -112,9 +113,10 @@ struct FrameLog {
   Se3f anchor_T_frame;
 };
 
-/// Every frame with a pose, on the final best trajectory `keyframes`: a key frame's own pose,
-/// else its anchor key frame's pose ⊕ anchor_T_frame (frames whose anchor is not on the final
-/// trajectory are left out). `timestamp_offset_s` per log entry (loops) is already applied.
+/// Every frame with a pose, on the final best trajectory `keyframes`: its anchor key frame's
+/// pose ⊕ anchor_T_frame (a key frame is its own anchor), or, for a frame localised without a
+/// map (a segment's reference), its own key frame pose; frames whose anchor is not on the final
+/// trajectory are left out (the log's timestamps include the --loop offsets).
 std::vector<mono_eval::StampedPose> FrameTrajectory(const std::vector<FrameLog>& log,
                                                     const std::vector<KeyframePoint>& keyframes);
 

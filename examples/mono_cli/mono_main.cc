@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
   mp.search_mode = o.search == Options::Search::kFullGrid ? mono_slam::SearchMode::kFullGrid
                                                          : mono_slam::SearchMode::kCoarseToFine;
   mp.localisation.enabled = o.frame_poses;
+  mp.proposal = o.refined ? mono_slam::Proposal::kMapRefined : mono_slam::Proposal::kMotion;
   if (o.keyframe_every > 0) {
     mp.keyframes.mode = mono_slam::KeyframeMode::kFixed;
     mp.keyframes.every = o.keyframe_every;
@@ -140,7 +141,7 @@ int main(int argc, char** argv) {
   }
 
   std::printf("rbslam_mono: %s %s, %dx%d, fx %.1f fy %.1f cx %.1f cy %.1f, %d particles, %s, "
-              "%s key frames\n",
+              "%s key frames, %s proposal\n",
               in.name.c_str(), o.path.c_str(), cam.width(), cam.height(),
               static_cast<double>(cam.fx()), static_cast<double>(cam.fy()),
               static_cast<double>(cam.cx()), static_cast<double>(cam.cy()), o.particles,
@@ -150,7 +151,8 @@ int main(int argc, char** argv) {
               o.keyframe_every > 0 ? ("every " + std::to_string(o.keyframe_every) + " (init gap " +
                                       std::to_string(mp.keyframes.init_gap) + ")")
                                          .c_str()
-                                   : "automatic");
+                                   : "automatic",
+              o.refined ? "map-refined" : "motion");
   std::fflush(stdout);
 
   std::vector<std::uint8_t> storage(static_cast<std::size_t>(kMaxWidth) * kMaxHeight * 4);

@@ -57,6 +57,8 @@ void Usage(FILE* f) {
       "                     the paper's baseline); --full-grid = --search full\n"
       "  --ransac-samples N RANSAC samples (default 1000)\n"
       "  --ransac-threshold PX  RANSAC inlier threshold [px] (default 1.0)\n"
+      "  --proposal P       refined (default: each mixture component combined with the\n"
+      "                     particle's landmarks before the draw) or motion (the paper's)\n"
       "  --no-frame-poses   key frames only (default: every frame localised in the map)\n"
       "  --loop K           play the sequence K times (1..100; a capacity test)\n"
       "  --gyro             EuRoC: the gyro integrated between frames (imu0, rotated by\n"
@@ -165,6 +167,12 @@ int ParseArgs(int argc, char** argv, Options* o) {
     } else if (std::strcmp(a, "--ransac-threshold") == 0) {
       if (!number(&d, nullptr) || !(d > 0) || d > 100) return bad(" needs a number in (0, 100]", a);
       o->ransac_threshold_px = static_cast<float>(d);
+    } else if (std::strcmp(a, "--proposal") == 0) {
+      if (!need() || (std::strcmp(v, "refined") != 0 && std::strcmp(v, "motion") != 0)) {
+        return bad(" needs refined or motion", a);
+      }
+      o->refined = std::strcmp(v, "refined") == 0;
+      ++i;
     } else if (std::strcmp(a, "--gyro") == 0) {
       o->gyro = true;
     } else if (std::strcmp(a, "--no-frame-poses") == 0) {

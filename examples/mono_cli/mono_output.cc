@@ -74,8 +74,10 @@ std::vector<mono_eval::StampedPose> FrameTrajectory(const std::vector<FrameLog>&
   for (const KeyframePoint& k : keyframes) by_frame[k.frame] = &k;
   std::vector<mono_eval::StampedPose> out;
   for (const FrameLog& l : log) {
+    // A frame localised in a map goes through its anchor (a key frame is its own anchor, its
+    // frame pose refined in the map); the others (a segment's reference frame) as recorded.
     const auto own = by_frame.find(l.slam_frame);
-    if (own != by_frame.end()) {
+    if (own != by_frame.end() && !l.anchored) {
       out.push_back({l.timestamp_s, own->second->world_T_camera.cast<double>()});
       continue;
     }

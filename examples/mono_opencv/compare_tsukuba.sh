@@ -29,6 +29,7 @@ mkdir -p "$out" || exit 3
 
 RUNS=(
   "rbslam_mono 20 particles, c2f|examples/mono_cli/rbslam_mono|"
+  "rbslam_mono 20 particles, c2f, paper's motion proposal|examples/mono_cli/rbslam_mono|--proposal motion"
   "rbslam_mono 8 particles, c2f|examples/mono_cli/rbslam_mono|--particles 8"
   "rbslam_mono 20 particles, full grid|examples/mono_cli/rbslam_mono|--search full"
   "rbslam_mono 20 particles, RANSAC-8pt|examples/mono_cli/rbslam_mono|--search ransac"

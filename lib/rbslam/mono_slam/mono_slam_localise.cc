@@ -11,10 +11,21 @@
 namespace rbslam::mono_slam {
 
 void MonoSlamCore::KeyframeLocalised() {
+  // A key frame's pose is the best particle's, a draw from its proposal: it disagrees with the
+  // particle's own landmarks by the proposal's spread, which shows as a step at every key frame
+  // in a trajectory of all frames. The frame pose is therefore that pose refined in the same
+  // map (the particle's pose is the start, at zero velocity), and the particle's pose itself
+  // when the refinement fails.
   const Se3f& world_T_camera = storage_.particles[static_cast<std::size_t>(best_)].world_T_camera;
-  // A frame-to-frame velocity only from two localised frames in a row of the same map.
-  frame_velocity_ = frame_localised_previous_ ? frame_pose_.Inverse() * world_T_camera : Se3f();
+  const Se3f previous = frame_pose_;
+  const bool had_previous = frame_localised_previous_;
   frame_pose_ = world_T_camera;
+  frame_velocity_ = Se3f();
+  frame_localised_previous_ = true;
+  LocaliseFrame();
+  if (!telemetry_.frame_localised) frame_pose_ = world_T_camera;
+  // A frame-to-frame velocity only from two localised frames in a row of the same map.
+  frame_velocity_ = had_previous ? previous.Inverse() * frame_pose_ : Se3f();
   frame_localised_previous_ = true;
   telemetry_.frame_localised = true;
 }
