@@ -1,5 +1,6 @@
 // Speed/memory benchmark of PoseSearch (a plain chrono loop, figures printed, never a test).
 // Usage: rbslam_bench_pose_search [trials = 20] [.su directory or -] [c2f cells] [c2f levels]
+//                                 [refine_local_maxima (PoseSearchConfig default if absent)]
 // (c2f cells / levels override CoarseToFineConfig's defaults for the "coarse-to-fine" rows;
 // the "c2f Fast()" rows use CoarseToFineConfig::Fast()).
 #include <chrono>
@@ -42,6 +43,7 @@ struct Stats {
 };
 
 rbslam::mono::CoarseToFineConfig g_c2f;
+rbslam::mono::PoseSearchConfig g_config;
 
 // mode 0: full grid, 1: coarse-to-fine (g_c2f), 2: Balanced(), 3: Fast(), 4: RANSAC-8pt.
 void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
@@ -56,7 +58,7 @@ void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
   sc.noise_px = 0.5f;
   sc.outlier_fraction = outliers;
   const auto region = rbslam::mono::RotationSearchRegion::Identity();
-  const rbslam::mono::PoseSearchConfig config;
+  const rbslam::mono::PoseSearchConfig config = g_config;
   const rbslam::mono::CoarseToFineConfig c2f_config =
       mode == 2 ? rbslam::mono::CoarseToFineConfig::Balanced()
                 : (mode == 3 ? rbslam::mono::CoarseToFineConfig::Fast() : g_c2f);
@@ -208,6 +210,8 @@ int main(int argc, char** argv) {
   const char* su_dir = argc > 2 && argv[2][0] != '-' ? argv[2] : RBSLAM_MONO_SU_DIR;
   if (argc > 3) g_c2f.cells_per_level = static_cast<std::uint8_t>(std::atoi(argv[3]));
   if (argc > 4) g_c2f.levels = static_cast<std::uint8_t>(std::atoi(argv[4]));
+  if (argc > 5) g_config.refine_local_maxima = static_cast<std::uint8_t>(std::atoi(argv[5]));
+  std::printf("PoseSearchConfig::refine_local_maxima = %d\n", g_config.refine_local_maxima);
   std::printf("coarse-to-fine: %d levels, %d cells per level (Fast(): %d levels, %d cells)\n",
               g_c2f.levels, g_c2f.cells_per_level, rbslam::mono::CoarseToFineConfig::Fast().levels,
               rbslam::mono::CoarseToFineConfig::Fast().cells_per_level);

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "fig3_study.h"
 #include "mono/synthetic_scene.h"
 #include "rbslam/base/static_vector.h"
 #include "rbslam/mono/pose_search.h"
@@ -57,23 +58,26 @@ enum Method : int {
   kRansacBest,      // the top-scored RANSAC-8pt sample
   kRansacAll,       // any of the RANSAC-8pt samples
   kOpenCv,          // cv::findEssentialMat (5-point RANSAC) + cv::recoverPose
+  kOpenCvMagsac,    // the same with cv::USAC_MAGSAC (MAGSAC++)
   kNumMethods
 };
 const char* const kMethodNames[kNumMethods] = {
     "voting step3 (any)", "voting best refined", "voting any refined", "c2f step3 (any)",
-    "c2f best refined",   "RANSAC-8pt best",     "RANSAC-8pt all",     "OpenCV 5pt"};
+    "c2f best refined",   "RANSAC-8pt best",     "RANSAC-8pt all",     "OpenCV 5pt",
+    "OpenCV MAGSAC"};
 const char* const kMethodKeys[kNumMethods] = {"vote_step3", "vote_best",   "vote_any_refined",
                                               "c2f_step3",  "c2f_best",    "ransac_best",
-                                              "ransac_all", "opencv_5pt"};
+                                              "ransac_all", "opencv_5pt", "opencv_magsac"};
 const char* const kMethodColors[kNumMethods] = {"#d62728", "#ff7f0e", "#e377c2", "#9467bd",
-                                                "#8c564b", "#1f77b4", "#17becf", "#2ca02c"};
-const char* const kMethodDash[kNumMethods] = {"", "6,3", "2,3", "", "6,3", "", "2,3", ""};
+                                                "#8c564b", "#1f77b4", "#17becf", "#2ca02c",
+                                                "#7f7f7f"};
+const char* const kMethodDash[kNumMethods] = {"", "6,3", "2,3", "", "6,3", "", "2,3", "", "6,3"};
 
 // Timed components (one call may feed two methods).
-enum Timer : int { kTimeVote = 0, kTimeC2f, kTimeRansac, kTimeOpenCv, kNumTimers };
+enum Timer : int { kTimeVote = 0, kTimeC2f, kTimeRansac, kTimeOpenCv, kTimeMagsac, kNumTimers };
 const char* const kTimerNames[kNumTimers] = {"voting full grid (Search)",
                                              "voting coarse-to-fine", "RANSAC-8pt",
-                                             "OpenCV 5pt + recoverPose"};
+                                             "OpenCV 5pt + recoverPose", "OpenCV MAGSAC + recoverPose"};
 
 const float kSigmas[] = {0.0f, 0.5f};
 constexpr int kNumSigmas = 2;
@@ -102,6 +106,7 @@ struct Options {
   bool full = true;    // run the full-grid search (--no-full skips it)
   bool ransac = true;  // run RANSAC (--no-ransac skips it)
   bool parallax_study = false;  // --parallax-study: the baseline sweep instead of Fig. 3
+  bool study = false;  // --study: the high-outlier diagnostics instead of Fig. 3
   rbslam::mono::CoarseToFineConfig c2f;  // --c2f-* flags
   rbslam::mono::PoseSearchConfig search;  // --min-inliers, --h1
   int rates = 7;  // outlier rates 10%, 20%, ... (first `rates` of the 7)
@@ -164,6 +169,8 @@ bool ParseOptions(int argc, char** argv, Options* o) {
       o->opencv = false;
     } else if (a == "--parallax-study") {
       o->parallax_study = true;
+    } else if (a == "--study") {
+      o->study = true;
     } else if (a == "--c2f-fast") {
       o->c2f = rbslam::mono::CoarseToFineConfig::Fast();
     } else if (a == "--c2f-no-nms") {
@@ -178,6 +185,14 @@ bool ParseOptions(int argc, char** argv, Options* o) {
         return false;
       }
       o->search.min_inliers = static_cast<std::uint8_t>(x);
+    } else if (a == "--refine-maxima") {
+      if (!next(&v)) return false;
+      const int x = std::atoi(v);
+      if (x < 0 || x > 255) {
+        std::fprintf(stderr, "rbslam_fig3: --refine-maxima must be in [0, 255]\n");
+        return false;
+      }
+      o->search.refine_local_maxima = static_cast<std::uint8_t>(x);
     } else if (a == "--h1") {
       if (!next(&v)) return false;
       o->search.h1 = std::strtof(v, nullptr);
@@ -220,12 +235,17 @@ bool ParseOptions(int argc, char** argv, Options* o) {
           "                   [--c2f-levels L] [--c2f-cells K] [--c2f-last-cells K2] [--c2f-half-cells H]\n"
           "                   [--c2f-points P] [--c2f-refined-blocks B]\n"
           "                   [--c2f-bin-scale B] [--c2f-zp-scale Z] [--c2f-h1 H1] [--c2f-[no-]nms]\n"
-          "                   [--min-inliers N (12)] [--h1 H (0.7)]: PoseSearchConfig\n"
+          "                   [--min-inliers N (12)] [--h1 H (0.7)] [--refine-maxima K]:\n"
+          "                   PoseSearchConfig (refine_local_maxima)\n"
           "                   [--c2f-fast]: CoarseToFineConfig::Fast() (before other --c2f-*)\n"
           "                   (coarse-to-fine options, defaults: CoarseToFineConfig)\n"
           "                   [--parallax-study]: instead of Fig. 3, sigma = 0.5 px, 30 %% and\n"
           "                   50 %% outliers at baselines 0.1-0.5, 0.3-0.7, 0.5-1.0 m (depth as\n"
-          "                   --depth); writes DIR/parallax.csv\n");
+          "                   --depth); writes DIR/parallax.csv\n"
+          "                   [--study]: instead of Fig. 3, the high-outlier diagnostics\n"
+          "                   (sigma 0 and 0.5 px, 30/50/70 %% outliers): rank and peak of the\n"
+          "                   true cell, what the best wrong peak is made of, where pairs with\n"
+          "                   an outlier vote, where the searches lose the truth\n");
       std::exit(0);
     } else {
       std::fprintf(stderr, "rbslam_fig3: unknown argument '%s' (try --help)\n", a.c_str());
@@ -380,6 +400,19 @@ void RunTrial(const Options& o, const SyntheticSceneConfig& scene_config, std::u
     cell->seconds[kTimeOpenCv] += Seconds(t0, t1);
     ++cell->timed[kTimeOpenCv];
     if (ok && rbslam::test::RotationWithin(rotation, truth, tol)) ++cell->success[kOpenCv];
+    if (rbslam::examples::OpenCvHasMagsac()) {
+      five.magsac = true;
+      t0 = CpuClock::now();
+      const bool ok_magsac = rbslam::examples::OpenCvFivePoint(
+          g_scene.pixel1.data(), g_scene.pixel2.data(), g_scene.size, camera.fx(), camera.fy(),
+          camera.cx(), camera.cy(), five, &rotation, &translation);
+      t1 = CpuClock::now();
+      cell->seconds[kTimeMagsac] += Seconds(t0, t1);
+      ++cell->timed[kTimeMagsac];
+      if (ok_magsac && rbslam::test::RotationWithin(rotation, truth, tol)) {
+        ++cell->success[kOpenCvMagsac];
+      }
+    }
   }
 #else
   (void)use_opencv;
@@ -437,7 +470,7 @@ void WriteSvg(const std::string& path, const Cell cells[kNumSigmas][kNumRates], 
       << " transform=\"rotate(-90 " << ox - 42 << " " << oy + plot_h / 2
       << ")\">success rate [%]</text>\n";
     for (int m = 0; m < kNumMethods; ++m) {
-      if (m == kOpenCv && !opencv) continue;
+      if ((m == kOpenCv || m == kOpenCvMagsac) && !opencv) continue;
       f << "<polyline fill=\"none\" stroke=\"" << kMethodColors[m] << "\" stroke-width=\"2\"";
       if (kMethodDash[m][0] != '\0') f << " stroke-dasharray=\"" << kMethodDash[m] << "\"";
       f << " points=\"";
@@ -454,7 +487,7 @@ void WriteSvg(const std::string& path, const Cell cells[kNumSigmas][kNumRates], 
   // Legend below both panels.
   int li = 0;
   for (int m = 0; m < kNumMethods; ++m) {
-    if (m == kOpenCv && !opencv) continue;
+    if ((m == kOpenCv || m == kOpenCvMagsac) && !opencv) continue;
     const int lx = margin_l + (li % 3) * 260;
     const int ly = panel_h + 20 + (li / 3) * 22;
     f << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 30 << "\" y2=\"" << ly
@@ -474,7 +507,11 @@ int ParallaxStudy(const Options& o, bool opencv) {
   const float rates[] = {0.3f, 0.5f};
   constexpr int kNumStudyRates = 2;
   static Cell cells[kNumBaselines][kNumStudyRates];
-  const int methods[] = {kVoteStep3, kVoteBest, kC2fStep3, kC2fBest, kRansacBest, kRansacAll};
+  std::vector<int> methods = {kVoteStep3, kVoteBest, kC2fStep3, kC2fBest, kRansacBest, kRansacAll};
+  if (opencv) {
+    methods.push_back(kOpenCv);
+    methods.push_back(kOpenCvMagsac);
+  }
   for (int bi = 0; bi < kNumBaselines; ++bi) {
     for (int ri = 0; ri < kNumStudyRates; ++ri) {
       SyntheticSceneConfig sc = o.scene;
@@ -561,13 +598,26 @@ int main(int argc, char** argv) {
               static_cast<double>(o.c2f.final_h1));
 #if RBSLAM_HAVE_OPENCV
   std::printf("OpenCV %s: %s\n", rbslam::examples::OpenCvVersion(),
-              opencv ? "findEssentialMat(RANSAC, 0.999, 1 px) + recoverPose" : "disabled");
+              opencv ? (rbslam::examples::OpenCvHasMagsac()
+                            ? "findEssentialMat(RANSAC and USAC_MAGSAC, 0.999, 1 px) + recoverPose"
+                            : "findEssentialMat(RANSAC, 0.999, 1 px) + recoverPose")
+                     : "disabled");
 #else
   std::printf("OpenCV: not found at build time (method skipped)\n");
 #endif
   std::fflush(stdout);
 
   if (o.parallax_study) return ParallaxStudy(o, opencv);
+  if (o.study) {
+    rbslam::examples::StudyOptions so;
+    so.trials = o.trials;
+    so.seed = o.seed;
+    so.tolerance_deg = o.tolerance_deg;
+    so.scene = o.scene;
+    so.search = o.search;
+    so.c2f = o.c2f;
+    return rbslam::examples::RunStudy(so);
+  }
 
   for (int si = 0; si < kNumSigmas; ++si) {
     for (int k = 0; k < o.rates; ++k) {
@@ -592,7 +642,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < g_rates; ++k) std::printf("%6d%%", 10 * (k + 1));
     std::printf("\n");
     for (int m = 0; m < kNumMethods; ++m) {
-      if (m == kOpenCv && !opencv) continue;
+      if ((m == kOpenCv || m == kOpenCvMagsac) && !opencv) continue;
       std::printf("%-22s", kMethodNames[m]);
       for (int k = 0; k < g_rates; ++k) std::printf("%7.1f", Rate(cells[si][k], m));
       std::printf("\n");
@@ -616,7 +666,7 @@ int main(int argc, char** argv) {
   for (int k = 0; k < g_rates; ++k) std::printf("%6d%%", 10 * (k + 1));
   std::printf("%9s\n", "all");
   for (int tm = 0; tm < kNumTimers; ++tm) {
-    if (tm == kTimeOpenCv && !opencv) continue;
+    if ((tm == kTimeOpenCv || tm == kTimeMagsac) && !opencv) continue;
     for (int si = 0; si < kNumSigmas; ++si) {
       char label[64];
       std::snprintf(label, sizeof(label), "%s s=%.1f", kTimerNames[tm],
@@ -646,7 +696,7 @@ int main(int argc, char** argv) {
     for (int si = 0; si < kNumSigmas; ++si) {
       for (int k = 0; k < g_rates; ++k) {
         for (int m = 0; m < kNumMethods; ++m) {
-          if (m == kOpenCv && !opencv) continue;
+          if ((m == kOpenCv || m == kOpenCvMagsac) && !opencv) continue;
           const Cell& c = cells[si][k];
           csv << kSigmas[si] << "," << 0.1 * (k + 1) << "," << kMethodKeys[m] << "," << Rate(c, m)
               << "," << c.success[m] << "," << c.trials << "\n";
@@ -658,7 +708,7 @@ int main(int argc, char** argv) {
     for (int si = 0; si < kNumSigmas; ++si) {
       for (int k = 0; k < g_rates; ++k) {
         for (int tm = 0; tm < kNumTimers; ++tm) {
-          if (tm == kTimeOpenCv && !opencv) continue;
+          if ((tm == kTimeOpenCv || tm == kTimeMagsac) && !opencv) continue;
           const Cell& c = cells[si][k];
           timing << kSigmas[si] << "," << 0.1 * (k + 1) << ",\"" << kTimerNames[tm] << "\","
                  << (c.timed[tm] > 0 ? 1e3 * c.seconds[tm] / c.timed[tm] : 0.0) << "\n";

@@ -23,7 +23,13 @@ bool OpenCvFivePoint(const Vec2f* pixel1, const Vec2f* pixel2, std::size_t n, do
     cv::Mat mask;
     // OpenCV: p2ᵀ E p1 = 0 and X2 = R_cv X1 + t_cv, so with image 1 as OpenCV's first view,
     // rbslam's camera1_R_camera2 = R_cvᵀ and camera1_t_camera2 = -R_cvᵀ t_cv.
-    const cv::Mat e = cv::findEssentialMat(p1, p2, k, cv::RANSAC, options.probability,
+#if CV_VERSION_MAJOR > 4 || (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR >= 5)
+    const int method = options.magsac ? cv::USAC_MAGSAC : cv::RANSAC;
+#else
+    if (options.magsac) return false;
+    const int method = cv::RANSAC;
+#endif
+    const cv::Mat e = cv::findEssentialMat(p1, p2, k, method, options.probability,
                                            options.threshold_px, mask);
     if (e.rows != 3 || e.cols != 3) return false;  // several solutions stacked, or none
     cv::Mat r_cv;
@@ -47,5 +53,13 @@ bool OpenCvFivePoint(const Vec2f* pixel1, const Vec2f* pixel2, std::size_t n, do
 }
 
 const char* OpenCvVersion() { return CV_VERSION; }
+
+bool OpenCvHasMagsac() {
+#if CV_VERSION_MAJOR > 4 || (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR >= 5)
+  return true;
+#else
+  return false;
+#endif
+}
 
 }  // namespace rbslam::examples

@@ -1,5 +1,5 @@
 // Optional OpenCV baseline (compiled only when CMake finds OpenCV): cv::findEssentialMat
-// (Nister's 5-point inside RANSAC) + cv::recoverPose, wrapped behind a plain interface so the
+// (Nister's 5-point inside RANSAC, or MAGSAC++ with cv::USAC_MAGSAC) + cv::recoverPose, wrapped behind a plain interface so the
 // rest of the example stays free of OpenCV types and of C++ exceptions.
 #pragma once
 
@@ -13,7 +13,11 @@ namespace rbslam::examples {
 struct FivePointOptions {
   double probability = 0.999;  ///< RANSAC confidence [-]
   double threshold_px = 1.0;   ///< inlier threshold (distance to the epipolar line) [px]
+  bool magsac = false;         ///< cv::USAC_MAGSAC (MAGSAC++) instead of cv::RANSAC [-]
 };
+
+/// True if this OpenCV has cv::USAC_MAGSAC (4.5 and later).
+bool OpenCvHasMagsac();
 
 /// Relative pose from pixel matches with intrinsics (fx, fy, cx, cy), in rbslam's convention
 /// X1 = R X2 + t. Returns false if OpenCV found no pose (or threw). `inliers` (optional)

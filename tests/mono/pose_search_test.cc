@@ -757,6 +757,105 @@ TEST_CASE("PoseSearch: refined hypotheses are distinct motions (no duplicates)")
   CHECK(searches >= 8);
 }
 
+TEST_CASE("PoseSearch: refine_local_maxima keeps all-outlier input NotFound and the lists bounded") {
+  // Every local maximum refined (255) still finds no motion in random matches: NotFound, out
+  // untouched; and on a good scene the published lists stay within the capacity, sorted by
+  // the MSAC cost.
+  static StaticVector<MotionHypothesis, 16> out;
+  PoseSearchConfig config;
+  config.refine_local_maxima = 255;
+  Pcg32 rng(99);
+  test::SyntheticSceneConfig scene = WideParallax();
+  scene.outlier_fraction = 1.0f;
+  REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
+  MotionHypothesis sentinel;
+  sentinel.score = 7;
+  REQUIRE(out.push_back(sentinel).ok());
+  for (int mode = 0; mode < 2; ++mode) {
+    Status s;
+    {
+      NoHeapScope guard;
+      s = mode == 0 ? g_search.Search(g_scene.bearings1(), g_scene.bearings2(),
+                                      RotationSearchRegion::Identity(3.0f), config, &out)
+                    : g_search.SearchCoarseToFine(g_scene.bearings1(), g_scene.bearings2(),
+                                                  RotationSearchRegion::Identity(3.0f), config,
+                                                  CoarseToFineConfig(), &out);
+    }
+    CHECK(test::AllocationsWhileArmed() == 0);
+    CHECK(s == Status::NotFound());
+    CHECK(out.size() == 1);
+    CHECK(out[0].score == 7);
+  }
+  scene.outlier_fraction = 0.5f;
+  scene.noise_px = 0.5f;
+  REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
+  static StaticVector<MotionHypothesis, 4> small_out;
+  for (int mode = 0; mode < 2; ++mode) {
+    Status s;
+    {
+      NoHeapScope guard;
+      s = mode == 0 ? g_small.Search(Span<const Vec3f>(g_scene.q1.data(), 16),
+                                     Span<const Vec3f>(g_scene.q2.data(), 16),
+                                     RotationSearchRegion::Identity(3.0f), config, &small_out)
+                    : g_search.SearchCoarseToFine(g_scene.bearings1(), g_scene.bearings2(),
+                                                  RotationSearchRegion::Identity(kWideDeg), config,
+                                                  CoarseToFineConfig(), &out);
+    }
+    CHECK(test::AllocationsWhileArmed() == 0);
+    if (mode == 1) {
+      REQUIRE(s.ok());
+      CHECK(g_search.candidates().size() <= 16);
+      CHECK(g_search.hypotheses().size() <= 16);
+      for (std::size_t i = 1; i < out.size(); ++i) {
+        CHECK(out[i - 1].robust_cost <= out[i].robust_cost);
+      }
+      CHECK(test::RotationWithin(out[0].camera1_R_camera2, g_scene.camera1_R_camera2, 1.0f));
+    } else if (s.ok()) {
+      CHECK(g_small.candidates().size() <= 4);
+      CHECK(g_small.hypotheses().size() <= 4);
+    }
+  }
+}
+
+#if !(defined(RBSLAM_BARE_METAL) && RBSLAM_BARE_METAL)
+TEST_CASE("PoseSearch: refining more local maxima lifts Fig. 3's 40 % outlier scenes") {
+  // Fig. 3's scene (depth 2-10 m, baseline 0.1-0.5 m, ~2° median parallax), 0.5 px noise,
+  // 40 % outliers: the true rotation's local maximum is often below h1
+  // (examples/fig3/README.md), so refining only those misses it; the 24 best local maxima
+  // (the default) find it more often. The first 50 trials of rbslam_fig3's cell (same seeds):
+  // measured 34 and 42 of 50.
+  test::SyntheticSceneConfig scene;
+  scene.outlier_fraction = 0.4f;
+  scene.noise_px = 0.5f;
+  static StaticVector<MotionHypothesis, 16> out;
+  int found[2] = {0, 0};
+  int not_found[2] = {0, 0};
+  for (std::uint64_t trial = 0; trial < 50; ++trial) {
+    Pcg32 rng(2007ULL * 1000003ULL + 100003ULL + 3ULL * 10007ULL + trial);  // sigma 0.5, 40 %
+    REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
+    for (int k = 0; k < 2; ++k) {
+      PoseSearchConfig config;
+      config.refine_local_maxima = k == 0 ? 0 : 24;
+      const Status s = g_search.SearchCoarseToFine(
+          g_scene.bearings1(), g_scene.bearings2(), RotationSearchRegion::Identity(10.0f, 1.0f),
+          config, CoarseToFineConfig(), &out);
+      if (!s.ok()) {
+        ++not_found[k];
+        continue;
+      }
+      found[k] += test::RotationWithin(out[0].camera1_R_camera2, g_scene.camera1_R_camera2, 1.0f)
+                      ? 1
+                      : 0;
+    }
+  }
+  MESSAGE("best within 1 deg: " << found[0] << " (refine_local_maxima 0), " << found[1]
+          << " (24) of 50; NotFound " << not_found[0] << ", " << not_found[1]);
+  CHECK(found[1] >= found[0] + 5);
+  CHECK(not_found[1] <= not_found[0]);
+  CHECK(PoseSearchConfig().refine_local_maxima == 24);
+}
+#endif
+
 TEST_CASE("PoseSearch: coarse-to-fine bad input returns a Status and writes nothing") {
   static StaticVector<MotionHypothesis, 16> out;
   Pcg32 rng(5);

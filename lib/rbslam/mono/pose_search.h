@@ -6,7 +6,9 @@
 //  2. For each R: normals n_i = q1_i × R q2_i (Eq. 4), t ∝ n_i × n_j for all pairs (Eq. 5),
 //     votes in a direction table (translation_votes.h); the peak count is the score G (Eq. 6).
 //  3. Candidates: rotations with G > h1·max G that are local maxima over the (2r+1)³ cell
-//     neighbourhood, at most max_hypotheses, best first  → candidates().
+//     neighbourhood, at most max_hypotheses, best first  → candidates(); plus (not published)
+//     the best refine_local_maxima local maxima below h1, whose hypotheses are kept only if
+//     cheaper (MSAC) than every other (PoseSearchConfig::refine_local_maxima).
 //  4. Refinement: Gauss-Newton on the Sampson error over R and unit t (5 DoF,
 //     hypothesis_refinement.h), then the cheirality test fixes the sign of t (cheirality.h).
 //  5. Outliers: Sampson error > outlier_threshold_rad (epipolar_error.h).
@@ -103,7 +105,8 @@ class PoseSearch {
     return Publish(nc, nh, out);
   }
 
-  /// Raw step-3 candidates of the last successful search (before refinement), best first.
+  /// Raw step-3 candidates of the last successful search (before refinement), best first; at
+  /// most kMaxHypotheses (cells refined through refine_local_maxima beyond that are not listed).
   [[nodiscard]] Span<const RotationCandidate> candidates() const {
     return Span<const RotationCandidate>(candidates_, candidate_count_);
   }

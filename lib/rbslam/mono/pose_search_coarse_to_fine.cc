@@ -176,9 +176,19 @@ Status PoseSearchCore::SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f
   if (max_score < config.min_score) return Status::NotFound();
   const std::size_t cap = std::min<std::size_t>(config.max_hypotheses, buffers.hypothesis_capacity);
   const float h1 = c2f.final_h1 > 0.0f ? c2f.final_h1 : config.h1;
-  SparseNms(cur, n_cur, config.nms_radius_cells * kHalf, h1 * static_cast<float>(max_score), best,
-            &n_best, cap);
-  std::size_t nh = Finish(grid, config, buffers, best, n_best, kHalf);
+  // Step 3 (see StepThreeCount): local maxima above h1·max, and at least refine_local_maxima.
+  const std::size_t list_cap = std::min<std::size_t>(
+      std::max<std::size_t>(cap, config.refine_local_maxima), sizeof(best_) / sizeof(best_[0]));
+  std::size_t n_above = 0;
+  auto step_three = [&](std::size_t n_cells) {
+    const float thr = h1 * static_cast<float>(max_score);
+    SparseNms(cur, n_cells, config.nms_radius_cells * kHalf,
+              config.refine_local_maxima > 0 ? 0.0f : thr, best, &n_best, list_cap);
+    n_above = StepThreeCount(best, n_best, thr, cap, 0);
+    n_best = StepThreeCount(best, n_best, thr, cap, config.refine_local_maxima);
+  };
+  step_three(n_cur);
+  std::size_t nh = Finish(grid, config, buffers, best, n_best, kHalf, n_above);
   // Optional last pass: the 3³ lattice block around the nearest cell of each of the best
   // `refined_blocks` refined hypotheses (fine bins), then step 3 and the refinement again
   // over the extended list.
@@ -206,22 +216,19 @@ Status PoseSearchCore::SearchCoarseToFine(Span<const Vec3f> q1, Span<const Vec3f
       }
     }
     if (n_cur > n_before) {
-      const std::uint16_t max_before = max_score;
+      // The first pass's cells and hypotheses stay: only the new step-3 cells are refined, and
+      // everything competes on the MSAC cost. The first list goes to the spare level buffer
+      // (the lists alternate; the one before the last level is no longer needed).
+      Scored* done = sparse_[c2f.levels & 1];
+      RBSLAM_ASSERT(done != cur);
+      const std::size_t n_done = n_best;
+      for (std::size_t i = 0; i < n_done; ++i) done[i] = best[i];
       for (std::size_t i = n_before; i < n_cur; ++i) max_score = std::max(max_score, cur[i].score);
-      SparseNms(cur, n_cur, config.nms_radius_cells * kHalf, h1 * static_cast<float>(max_score),
-                best, &n_best, cap);
-      nh = Finish(grid, config, buffers, best, n_best, kHalf);
-      if (nh == 0) {
-        // The extended list lost every hypothesis (a higher maximum raised the threshold past
-        // the refinable cells): keep the first pass's result, recomputed from its own cells.
-        max_score = max_before;
-        SparseNms(cur, n_before, config.nms_radius_cells * kHalf,
-                  h1 * static_cast<float>(max_score), best, &n_best, cap);
-        nh = Finish(grid, config, buffers, best, n_best, kHalf);
-      }
+      step_three(n_cur);
+      nh = Finish(grid, config, buffers, best, n_best, kHalf, n_above, nh, done, n_done);
     }
   }
-  *candidate_count = n_best;
+  *candidate_count = std::min(n_best, buffers.hypothesis_capacity);
   *hypothesis_count = nh;
   if (*hypothesis_count == 0) return Status::NotFound();
   rotations_scored_ = scored;

@@ -22,6 +22,13 @@ struct PoseSearchConfig {
   /// any 5 matches exactly and 40 random matches left 8 within the outlier threshold, so 12. [-]
   std::uint8_t min_inliers = 12;
   std::uint8_t max_hypotheses = 16;  ///< hypotheses kept (≤ the PoseSearch capacity) [-]
+  /// Step 3 also hands the best `refine_local_maxima` local maxima to steps 4-5 whatever their
+  /// score against h1 (0: only those above h1, as the paper). Such a cell is screened (first
+  /// pass of at most 5 iterations, dropped below min_inliers) and its hypothesis is kept only
+  /// if its MSAC cost is lower than that of every hypothesis so far (it can become the best;
+  /// it does not add secondary modes). At 40-60 % outliers the true rotation's local maximum
+  /// is often below h1 but among the first few dozen (examples/fig3/README.md) [-].
+  std::uint8_t refine_local_maxima = 24;
   std::uint8_t nms_radius_cells = 1;  ///< NMS over a (2r+1)³ cell neighbourhood [cells]
   /// Pairs whose epipolar-plane normals are closer than this angle are skipped (Eq. 5 is
   /// ill-conditioned) [rad].

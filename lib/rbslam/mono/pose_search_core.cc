@@ -86,6 +86,7 @@ void SparseNms(const PoseSearchCore::Scored* cells, std::size_t n, std::int32_t 
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!(static_cast<float>(cells[i].score) > threshold)) continue;
+    if (*count == cap && best[cap - 1].score >= cells[i].score) continue;  // cannot enter
     bool is_max = true;
     for (std::size_t j = 0; j < n && is_max; ++j) {
       if (j == i) continue;
@@ -125,6 +126,14 @@ void LatticeNms(const PoseSearchCore::Scored* cells, const std::int32_t dims[3],
       }
     }
   }
+}
+
+std::size_t StepThreeCount(const PoseSearchCore::Scored* best, std::size_t n, float threshold,
+                           std::size_t cap, std::size_t refine_local_maxima) {
+  std::size_t above = 0;
+  while (above < n && above < cap && static_cast<float>(best[above].score) > threshold) ++above;
+  const std::size_t extra = std::min(n, refine_local_maxima);
+  return std::max(above, extra);
 }
 
 float MedianParallax(const BearingSet& bearings, std::uint64_t mask, const Mat3f& R) {
@@ -284,6 +293,9 @@ Status PoseSearchCore::Search(Span<const Vec3f> q1, Span<const Vec3f> q2,
   const float threshold = config.h1 * static_cast<float>(max_score);
   const std::int32_t r = config.nms_radius_cells;
   const std::size_t cap = std::min<std::size_t>(config.max_hypotheses, buffers.hypothesis_capacity);
+  // With refine_local_maxima, every local maximum competes (threshold 0), then StepThreeCount.
+  const std::size_t list_cap = std::max<std::size_t>(cap, config.refine_local_maxima);
+  const float list_threshold = config.refine_local_maxima > 0 ? 0.0f : threshold;
   Scored* best = sparse_[0];
   std::size_t count = 0;
   for (std::int32_t a = 0; a < grid.count[0]; ++a) {
@@ -291,7 +303,8 @@ Status PoseSearchCore::Search(Span<const Vec3f> q1, Span<const Vec3f> q2,
       for (std::int32_t c = 0; c < grid.count[2]; ++c) {
         const std::uint32_t idx = grid.Index(a, b, c);
         const std::uint16_t s = cell_scores_[idx];
-        if (!(static_cast<float>(s) > threshold)) continue;
+        if (!(static_cast<float>(s) > list_threshold)) continue;
+        if (count == list_cap && best[list_cap - 1].score >= s) continue;  // cannot enter
         bool is_max = true;
         for (std::int32_t da = -r; da <= r && is_max; ++da) {
           for (std::int32_t db = -r; db <= r && is_max; ++db) {
@@ -313,12 +326,14 @@ Status PoseSearchCore::Search(Span<const Vec3f> q1, Span<const Vec3f> q2,
         cell.offset[1] = static_cast<std::int16_t>(b - grid.half_count[1]);
         cell.offset[2] = static_cast<std::int16_t>(c - grid.half_count[2]);
         cell.score = s;
-        internal::InsertTopK(cell, best, &count, cap);
+        internal::InsertTopK(cell, best, &count, list_cap);
       }
     }
   }
-  *candidate_count = count;
-  *hypothesis_count = Finish(grid, config, buffers, best, count, 1);
+  const std::size_t above = internal::StepThreeCount(best, count, threshold, cap, 0);
+  count = internal::StepThreeCount(best, count, threshold, cap, config.refine_local_maxima);
+  *candidate_count = std::min(count, buffers.hypothesis_capacity);
+  *hypothesis_count = Finish(grid, config, buffers, best, count, 1, above);
   if (*hypothesis_count == 0) return Status::NotFound();
   rotations_scored_ = grid.size();
   return Status::Ok();

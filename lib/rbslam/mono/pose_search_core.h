@@ -85,9 +85,14 @@ class PoseSearchCore {
   Status Prepare(Span<const Vec3f> q1, Span<const Vec3f> q2, const RotationSearchRegion& region,
                  const PoseSearchConfig& config, const PoseSearchBuffers& buffers,
                  RotationGrid* grid);
+  /// Steps 3-6 for best[0, count): the first `n_above` (above h1) are refined fully, the
+  /// others (refine_local_maxima) are dropped after the first pass if they keep fewer than
+  /// min_inliers inliers. buffers.hypotheses[0, kept) already holds hypotheses of the cells
+  /// done[0, n_done), which are not refined again. Returns the hypothesis count.
   std::size_t Finish(const RotationGrid& grid, const PoseSearchConfig& config,
                      const PoseSearchBuffers& buffers, const Scored* best, std::size_t count,
-                     std::int32_t offset_den);
+                     std::int32_t offset_den, std::size_t n_above, std::size_t kept = 0,
+                     const Scored* done = nullptr, std::size_t n_done = 0);
 
   TranslationVotes votes_;
   std::uint16_t cell_scores_[kMaxRotationCells];

@@ -32,11 +32,41 @@ bool SameMotion(const MotionHypothesis& a, const MotionHypothesis& b) {
          a.camera1_t_camera2.dot(b.camera1_t_camera2) > kDuplicateTranslationCos;
 }
 
+// Inserts `hyp` into list[0, *count), kept sorted by MSAC cost (lowest first; ties keep the
+// vote order) and free of duplicates (SameMotion: the cheaper one stays, with the union of
+// their kHypothesisAtRegionEdge flags: the motion was reached from a boundary cell), at most
+// `cap` long.
+void InsertByCost(const MotionHypothesis& hyp_in, MotionHypothesis* list, std::size_t* count,
+                  std::size_t cap) {
+  MotionHypothesis hyp = hyp_in;
+  for (std::size_t j = 0; j < *count; ++j) {
+    if (!SameMotion(list[j], hyp)) continue;
+    const std::uint8_t edge = (list[j].flags | hyp.flags) & kHypothesisAtRegionEdge;
+    if (list[j].robust_cost <= hyp.robust_cost) {  // a cheaper duplicate is listed
+      list[j].flags = static_cast<std::uint8_t>(list[j].flags | edge);
+      return;
+    }
+    hyp.flags = static_cast<std::uint8_t>(hyp.flags | edge);
+    for (std::size_t k = j + 1; k < *count; ++k) list[k - 1] = list[k];  // replaced below
+    --*count;
+    break;
+  }
+  std::size_t pos = *count;
+  while (pos > 0 && list[pos - 1].robust_cost > hyp.robust_cost) --pos;
+  if (pos >= cap) return;
+  const std::size_t last = *count < cap ? *count : cap - 1;
+  for (std::size_t k = last; k > pos; --k) list[k] = list[k - 1];
+  list[pos] = hyp;
+  if (*count < cap) ++*count;
+}
+
 }  // namespace
 
 std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchConfig& config,
                                    const PoseSearchBuffers& buffers, const Scored* best,
-                                   std::size_t count, std::int32_t offset_den) {
+                                   std::size_t count, std::int32_t offset_den,
+                                   std::size_t n_above, std::size_t kept, const Scored* done,
+                                   std::size_t n_done) {
   RBSLAM_ASSERT(offset_den >= 1);
   const float inv_den = 1.0f / static_cast<float>(offset_den);
   const BearingSet bearings = Bearings(buffers, n_);
@@ -46,7 +76,10 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
   const float* nx = LanePtr(buffers, kNx);
   const float* ny = LanePtr(buffers, kNy);
   const float* nz = LanePtr(buffers, kNz);
-  std::size_t written = 0;
+  // Up to `count` cells are refined (more than the capacity with refine_local_maxima); the
+  // cheapest `cap` distinct hypotheses are kept.
+  const std::size_t cap = std::min<std::size_t>(config.max_hypotheses, buffers.hypothesis_capacity);
+  std::size_t written = std::min(kept, cap);
   for (std::size_t h = 0; h < count; ++h) {
     const Vec3f off = inv_den * Vec3f(static_cast<float>(best[h].offset[0]),
                                       static_cast<float>(best[h].offset[1]),
@@ -75,12 +108,23 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
     }
     const Vec3f t_vote = t_sum.squaredNorm() > 0.0f ? Vec3f(t_sum.normalized()) : bin_dir;
 
-    RotationCandidate& cand = buffers.candidates[h];
-    cand.camera1_R_camera2 = R_grid;
-    cand.roll_pitch_yaw = rpy;
-    cand.camera1_t_camera2 = t_vote;
-    cand.score = peak.count;
-    cand.peak_bin = peak.bin;
+    if (h < buffers.hypothesis_capacity) {  // the published step-3 list: the best by score
+      RotationCandidate& cand = buffers.candidates[h];
+      cand.camera1_R_camera2 = R_grid;
+      cand.roll_pitch_yaw = rpy;
+      cand.camera1_t_camera2 = t_vote;
+      cand.score = peak.count;
+      cand.peak_bin = peak.bin;
+    }
+
+    bool refined_before = false;
+    for (std::size_t d = 0; d < n_done && !refined_before; ++d) {
+      refined_before = done[d].offset[0] == best[h].offset[0] &&
+                       done[d].offset[1] == best[h].offset[1] &&
+                       done[d].offset[2] == best[h].offset[2];
+    }
+    if (refined_before) continue;  // its hypothesis is in the list already (or was dropped)
+    const bool extra = h >= n_above;  // below h1: listed by refine_local_maxima only
 
     MotionHypothesis hyp;
     hyp.score = best[h].score;
@@ -93,13 +137,18 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
     for (int d = 3; d < 5; ++d) {
       hyp.covariance(d, d) = config.translation_bin_rad * config.translation_bin_rad / 12.0f;
     }
+    if (extra && PopCount(vote_mask) < 5) continue;  // nothing to refine: cannot qualify
     if (config.refine) {
       std::uint64_t m = vote_mask;
+      bool hopeless = false;
       for (int pass = 0; pass < 3 && PopCount(m) >= 5; ++pass) {
         RefinedMotion rm;
+        // An extra candidate's first pass is a screen: at most 5 iterations.
+        const std::int32_t iterations =
+            extra && pass == 0 ? std::min<std::int32_t>(config.refinement_iterations, 5)
+                               : config.refinement_iterations;
         const Status st = RefineMotion(bearings, m, hyp.camera1_R_camera2, hyp.camera1_t_camera2,
-                                       config.refinement_iterations, config.bearing_sigma_rad,
-                                       &rm);
+                                       iterations, config.bearing_sigma_rad, &rm);
         if (!st.ok() && st.code() != StatusCode::kInternal) break;
         hyp.camera1_R_camera2 = rm.camera1_R_camera2;
         hyp.camera1_t_camera2 = rm.camera1_t_camera2;
@@ -112,8 +161,11 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
         const bool same = next == m;
         m = next;
         mask = m;
-        if (same) break;
+        // An extra candidate that keeps too few inliers after a pass is not pursued (cost).
+        hopeless = extra && PopCount(m) < config.min_inliers;
+        if (same || hopeless) break;
       }
+      if (hopeless) continue;
     }
     hyp.median_parallax = MedianParallax(bearings, mask, hyp.camera1_R_camera2.matrix());
     if (hyp.median_parallax <= config.degenerate_parallax_rad) {
@@ -173,28 +225,12 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
       at_edge = at_edge || (edge > 0 && (best[h].offset[d] >= edge || best[h].offset[d] <= -edge));
     }
     if (at_edge) hyp.flags |= kHypothesisAtRegionEdge;
-    buffers.hypotheses[written++] = hyp;
+    // A cell below h1 (refine_local_maxima) adds a hypothesis only if it is cheaper than every
+    // one so far: it can take the lead, but does not pad the list with secondary modes.
+    if (extra && written > 0 && !(hyp.robust_cost < buffers.hypotheses[0].robust_cost)) continue;
+    InsertByCost(hyp, buffers.hypotheses, &written, cap);
   }
-  // Best first: lowest MSAC cost after step 5 (stable insertion sort: ties keep vote order).
-  for (std::size_t i = 1; i < written; ++i) {
-    const MotionHypothesis moving = buffers.hypotheses[i];
-    std::size_t j = i;
-    while (j > 0 && buffers.hypotheses[j - 1].robust_cost > moving.robust_cost) {
-      buffers.hypotheses[j] = buffers.hypotheses[j - 1];
-      --j;
-    }
-    buffers.hypotheses[j] = moving;
-  }
-  // Drop duplicates of better hypotheses (keeps the order).
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < written; ++i) {
-    bool duplicate = false;
-    for (std::size_t j = 0; j < kept && !duplicate; ++j) {
-      duplicate = SameMotion(buffers.hypotheses[j], buffers.hypotheses[i]);
-    }
-    if (!duplicate) buffers.hypotheses[kept++] = buffers.hypotheses[i];
-  }
-  return kept;
+  return written;
 }
 
 }  // namespace rbslam::mono

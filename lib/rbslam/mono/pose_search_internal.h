@@ -37,6 +37,12 @@ void SparseNms(const PoseSearchCore::Scored* cells, std::size_t n, std::int32_t 
 void LatticeNms(const PoseSearchCore::Scored* cells, const std::int32_t dims[3], float threshold,
                 PoseSearchCore::Scored* best, std::size_t* count, std::size_t cap);
 
+/// Step 3's list: `best[0, n)` holds local maxima sorted by score (descending), found with a
+/// zero threshold when config.refine_local_maxima > 0. Returns how many go to steps 4-5: those
+/// above `threshold` (at most `cap`), and at least the first refine_local_maxima.
+std::size_t StepThreeCount(const PoseSearchCore::Scored* best, std::size_t n, float threshold,
+                           std::size_t cap, std::size_t refine_local_maxima);
+
 /// Median angle between q1 and R q2 over the masked points [rad] (0 if none).
 float MedianParallax(const BearingSet& bearings, std::uint64_t mask, const Mat3f& R);
 
