@@ -100,7 +100,7 @@ if(RBSLAM_BUILD_TESTS)
     add_test(NAME mono_cli_tsukuba_short
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_mono_cli>
                      "-DARGS=--tsukuba;${_tsukuba};--half;--max-frames;40;--quiet;--out;${_out}"
-                     -DEXPECT_RC=0 "-DREGEX=frames 40 .*wrote "
+                     -DEXPECT_RC=0 "-DREGEX=frames 40 .*40 of 40 frames with a pose.*wrote "
                      -DCHECK_FILE=${_out}/trajectory.txt
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
     set_tests_properties(mono_cli_tsukuba_short PROPERTIES TIMEOUT 60)

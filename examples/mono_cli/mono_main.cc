@@ -180,6 +180,14 @@ int main(int argc, char** argv) {
   double previous_raw_s = -1e300;  // --gyro: the previous frame's source timestamp
   std::size_t imu_cursor = 0;
   std::int64_t gyro_gaps = 0;      // frames the IMU did not cover
+  // Frames seen while the filter had no map (before an initialisation): localised in the new
+  // map once it exists, newest first (the newest 300 kept).
+  struct Pending {
+    std::size_t log_index;
+    std::vector<TrackObservation> obs;
+  };
+  std::vector<Pending> pending;
+  int backfilled = 0;
 
   while (o.max_frames < 0 || frames < o.max_frames) {
     port_file::Frame frame;
@@ -289,6 +297,33 @@ int main(int argc, char** argv) {
       ++kf_failures;
     }
     log.push_back(fl);
+    if (!g_slam.has_map()) {
+      if (!tel.frame_localised) {  // (a segment's reference frame has its own pose)
+        if (pending.size() >= 300) pending.erase(pending.begin());
+        pending.push_back({log.size() - 1, obs});
+      }
+    } else if (!pending.empty() && fl.anchored) {
+      // The map was just initialised: its frames before, newest first, from this one's pose.
+      Se3f guess = g_slam.frame_pose();
+      KeyframePoint anchor;
+      if (g_slam.CopyTrajectory(g_slam.best_particle(), Span<KeyframePoint>(&anchor, 1)) == 1) {
+        for (std::size_t k = pending.size(); k-- > 0;) {
+          Se3f pose;
+          const Pending& pf = pending[k];
+          if (!g_slam.LocaliseObservations(Span<const TrackObservation>(pf.obs.data(), pf.obs.size()),
+                                           guess, &pose).ok()) {
+            continue;
+          }
+          FrameLog& l = log[pf.log_index];
+          l.anchored = true;
+          l.anchor_frame = anchor.frame;
+          l.anchor_T_frame = anchor.world_T_camera.Inverse() * pose;
+          guess = pose;
+          ++backfilled;
+        }
+      }
+      pending.clear();
+    }
     ++frames;
     window_ms += fl.ms;
     ++window_frames;
@@ -376,9 +411,10 @@ int main(int argc, char** argv) {
     if (k == 0 || kfs[k].segment != kfs[k - 1].segment) ++segments_in_path;
   }
   std::printf("best particle %d: %zu key frames (%u segments), %zu landmarks; %zu of %lld "
-              "frames with a pose\n",
+              "frames with a pose (%d of them from before an initialisation, localised in its "
+              "map afterwards)\n",
               best, kfs.size(), segments_in_path, lms.size(), est_frames.size(),
-              static_cast<long long>(frames));
+              static_cast<long long>(frames), backfilled);
 
   // Evaluation against the ground truth.
   mono_eval::Plot plot;

@@ -80,6 +80,66 @@ TEST_CASE("Frame poses: every frame after the initialisation is localised, on th
   CHECK(worst_deg < 0.1f);
 }
 
+TEST_CASE("LocaliseObservations: the frames from before the initialisation, localised in the map afterwards") {
+  static MonoSlam<SmallConfig> slam;
+  test::SceneConfig sc;
+  const test::Scene scene(sc);
+  MonoSlamParams p = Params();
+  p.pixel_sigma = 0.02f;
+  p.search.bearing_sigma_rad = 0.02f / 300.0f;
+  static TrackObservation early[4][64];
+  int n_early[4] = {};
+  Pcg32 rng(3);
+  Se3f pose;
+  for (int k = 1; k < 4; ++k) n_early[k] = scene.Observe(k, rng, early[k], 64);
+  const auto span = [&](int k) {
+    return Span<const TrackObservation>(early[k], static_cast<std::size_t>(n_early[k]));
+  };
+  CHECK(slam.LocaliseObservations(span(3), Se3f(), &pose) == Status::FailedPrecondition());  // before Init
+  REQUIRE(slam.Init(p, scene.camera).ok());
+  CHECK(slam.LocaliseObservations(span(3), Se3f(), &pose) == Status::FailedPrecondition());  // no map
+  for (int k = 0; k <= 4; ++k) {  // frames 1-3 as observed above; the map starts at frame 4
+    if (k >= 1 && k <= 3) {
+      REQUIRE(slam.AddFrame(span(k), k * 0.1).ok());
+    } else {
+      REQUIRE(Feed(slam, scene, rng, k).ok());
+    }
+  }
+  REQUIRE(slam.has_map());
+  const Se3f best_before = slam.pose(slam.best_particle());
+  const std::uint32_t frames_before = slam.telemetry().frames;
+  // Backwards from the initialisation's frame, each from the next one's pose.
+  const float unit = (scene.Pose(4).translation() - scene.Pose(0).translation()).norm();
+  Se3f guess = slam.frame_pose();
+  for (int k = 3; k >= 1; --k) {
+    std::int32_t inliers = 0;
+    Status s;
+    {
+      rbslam::test::NoHeapScope guard;
+      s = slam.LocaliseObservations(span(k), guess, &pose, &inliers);
+    }
+    REQUIRE(s.ok());
+    const Se3f gt = scene.Pose(0).Inverse() * scene.Pose(k);
+    INFO("frame " << k);
+    CHECK((gt.translation() - unit * pose.translation()).norm() < 0.01f);
+    CHECK((gt.rotation().Inverse() * pose.rotation()).Log().norm() < 0.002f);
+    CHECK(inliers >= 20);
+    guess = pose;
+  }
+  // Nothing of the filter changed; the next frame is processed as usual.
+  CHECK(slam.telemetry().frames == frames_before);
+  CHECK(slam.pose(slam.best_particle()).translation() == best_before.translation());
+  CHECK(Feed(slam, scene, rng, 5).ok());
+  // Bad input.
+  TrackObservation bad[2] = {early[3][0], early[3][1]};
+  bad[1].pixel.x() = NAN;
+  CHECK(slam.LocaliseObservations(Span<const TrackObservation>(bad), guess, &pose) == Status::InvalidArgument());
+  CHECK(slam.LocaliseObservations(span(3), guess, nullptr) == Status::InvalidArgument());
+  // Tracks the map has no landmarks for.
+  for (int j = 0; j < n_early[3]; ++j) early[3][j].track_id += 9000u;
+  CHECK(slam.LocaliseObservations(span(3), guess, &pose) == Status::NotFound());
+}
+
 TEST_CASE("Frame poses: the localisation changes nothing of the filter") {
   static MonoSlam<SmallConfig> on;
   static MonoSlam<SmallConfig> off;

@@ -273,6 +273,14 @@ class MonoSlamCore {
   /// frame the best particle's, between key frames from the best particle's landmarks
   /// (MonoSlamParams::localisation).
   [[nodiscard]] const Se3f& frame_pose() const { return frame_pose_; }
+  /// Localises any frame's observations in the best particle's current map (the same
+  /// Gauss-Newton as the frame poses, from `world_T_guess`), e.g. the frames a tool kept from
+  /// before the initialisation. Nothing of the filter changes. FailedPrecondition before Init or
+  /// without a map; InvalidArgument / OutOfRange for bad observations (as AddFrame);
+  /// NotFound when too few landmarks fit. `inliers` (optional): landmarks inside the gate.
+  [[nodiscard]] Status LocaliseObservations(Span<const TrackObservation> observations,
+                                            const Se3f& world_T_guess, Se3f* world_T_camera,
+                                            std::int32_t* inliers = nullptr);
   /// Particle i's landmarks with a position (candidates left out). Returns the count written.
   int CopyLandmarks(int i, Span<LandmarkPoint> out) const;
   [[nodiscard]] const SharedPoolBase& landmark_pool() const { return *storage_.pool; }
@@ -338,6 +346,7 @@ class MonoSlamCore {
   TrajectoryNodeId BestTrajectoryHead() const;
   void LocaliseFrame();
   void KeyframeLocalised();
+  bool RefineInMap(const Se3f& predicted, Se3f* world_T_camera, std::int32_t* inliers);
   void FinishTelemetry();
   std::uint64_t Now() const { return clock_ns_ != nullptr ? clock_ns_() : 0u; }
 

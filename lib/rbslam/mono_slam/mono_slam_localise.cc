@@ -33,14 +33,26 @@ void MonoSlamCore::KeyframeLocalised() {
 void MonoSlamCore::LocaliseFrame() {
   const bool was_localised = frame_localised_previous_;
   frame_localised_previous_ = false;
+  if (!params_.localisation.enabled || !has_map_ || phase_ != Phase::kTracking) return;
+  // The prior's mean: the last frame's pose at constant velocity (or the key frame's).
+  const Se3f predicted = was_localised
+                             ? frame_pose_ * frame_velocity_
+                             : storage_.particles[static_cast<std::size_t>(best_)].world_T_camera;
+  Se3f pose;
+  if (!RefineInMap(predicted, &pose, &telemetry_.frame_inliers)) return;
+  frame_velocity_ = was_localised ? frame_pose_.Inverse() * pose : Se3f();
+  frame_pose_ = pose;
+  frame_localised_previous_ = true;
+  telemetry_.frame_localised = true;
+}
+
+bool MonoSlamCore::RefineInMap(const Se3f& predicted, Se3f* world_T_camera, std::int32_t* inliers) {
   const FrameLocalisation& lp = params_.localisation;
-  if (!lp.enabled || !has_map_ || phase_ != Phase::kTracking) return;
+  *inliers = 0;
   const int n = GatherMapObservations(best_);
-  if (n < lp.min_landmarks) return;
+  if (n < lp.min_landmarks) return false;
   const MonoParticle& best = storage_.particles[static_cast<std::size_t>(best_)];
-  // The prior: the last frame's pose at constant velocity (or the key frame's), wide enough
-  // for the motion of several frames.
-  const Se3f predicted = was_localised ? frame_pose_ * frame_velocity_ : best.world_T_camera;
+  // A weak prior, wide enough for the motion of several frames.
   const float step = std::max(best.previous_T_camera.translation().norm(), 1e-6f);
   const float sigma_t = lp.prior_translation * step;
   const float sigma_r = lp.prior_rotation_rad;
@@ -54,16 +66,32 @@ void MonoSlamCore::LocaliseFrame() {
                                   Span<const MapObservation>(storage_.map_obs.data(),
                                                              static_cast<std::size_t>(n)),
                                   noise_, params_.gate_mahalanobis2, lp.iterations, &r);
-  telemetry_.frame_inliers = r.inliers;
+  *inliers = r.inliers;
   if (!s.ok() || r.inliers < lp.min_landmarks ||
       static_cast<float>(r.inliers) < lp.min_inlier_fraction * static_cast<float>(n) ||
       !r.mean.translation().allFinite()) {
-    return;
+    return false;
   }
-  frame_velocity_ = was_localised ? frame_pose_.Inverse() * r.mean : Se3f();
-  frame_pose_ = r.mean;
-  frame_localised_previous_ = true;
-  telemetry_.frame_localised = true;
+  *world_T_camera = r.mean;
+  return true;
+}
+
+Status MonoSlamCore::LocaliseObservations(Span<const TrackObservation> observations,
+                                          const Se3f& world_T_guess, Se3f* world_T_camera,
+                                          std::int32_t* inliers) {
+  if (!initialized_) return Status::FailedPrecondition();
+  if (world_T_camera == nullptr || !world_T_guess.translation().allFinite() ||
+      !world_T_guess.rotation().quaternion().coeffs().allFinite()) {
+    return Status::InvalidArgument();
+  }
+  if (!has_map_) return Status::FailedPrecondition();
+  // The frame buffer is scratch between AddFrame calls (the next one reloads it).
+  RBSLAM_TRY(LoadPixels(observations));
+  std::int32_t in = 0;
+  const bool ok = RefineInMap(world_T_guess, world_T_camera, &in);
+  frame_count_ = 0;
+  if (inliers != nullptr) *inliers = in;
+  return ok ? Status::Ok() : Status::NotFound();
 }
 
 }  // namespace rbslam::mono_slam
