@@ -137,8 +137,8 @@ done
 echo
 echo "rbslam_grid $proposal-30, seeds: $seeds; extra flags: ${extra[*]:-(none)}; outputs in $out"
 echo
-echo "| log | d=1 trans/rot med (worst) | d=10 | d=100 | odom d=100 | diverged | map ratio med (max) | fallbacks med | CPU s med (proc) | peak RSS MB max (proc) |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| log | d=1 trans/rot med (worst) | d=10 | d=100 | odom d=100 | GMapping d=100 | flagged | map ratio med (max) | fallbacks med | CPU s med (proc) | GMapping CPU / med | peak RSS MB max (proc) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 awk -F'\t' -v limit="$ratio_limit" '
   function med(a, n,    i, j, tmp) {  # a[1..n] numeric, sorted in place
     for (i = 2; i <= n; ++i) { tmp = a[i]; j = i - 1; while (j >= 1 && a[j] > tmp) { a[j + 1] = a[j]; --j } a[j + 1] = tmp }
@@ -149,6 +149,13 @@ awk -F'\t' -v limit="$ratio_limit" '
     n = cnt[L]; for (i = 1; i <= n; ++i) { ta[i] = v[L, i, tk]; ra[i] = v[L, i, rk] }
     tw = mx(ta, n); rw = mx(ra, n); tm = med(ta, n); rm = med(ra, n)
     return sprintf("%.3f/%.2f (%.3f/%.2f)", tm, rm, tw, rw)
+  }
+  BEGIN {  # issue #12: openslam GMapping, 30 particles, its update rule (1 m / 0.5 rad), seed-free
+    gm["acapulco"] = ".288/.63"; gc["acapulco"] = 47.1; gm["belgioioso"] = ".376/.66"; gc["belgioioso"] = 43.7
+    gm["edmonton"] = "1.63/3.64"; gc["edmonton"] = 21.8; gm["fhw"] = ".511/1.14"; gc["fhw"] = 26.3
+    gm["freiburg-101"] = ".200/.48"; gc["freiburg-101"] = 38.3; gm["seattle"] = "8.36/30.6"; gc["seattle"] = 18.0
+    gm["intel"] = ".260/1.43"; gc["intel"] = 76.9
+    for (k in gm) { split(gm[k], pr, "/"); gt[k] = pr[1] + 0 }
   }
   {
     L = $1; if (!(L in cnt)) { order[++nl] = L; cnt[L] = 0; bad[L] = ""; failed[L] = "" }
@@ -162,6 +169,7 @@ awk -F'\t' -v limit="$ratio_limit" '
     if ($9 + 0 > $11 + 0) why = why "r"
     if ($17 != "-" && ($17 + 0 > limit || $17 * limit < 1)) why = why "m"
     if ($18 == "clipped") why = why "c"
+    if ((L in gt) && $8 + 0 > 3 * gt[L]) why = why "g"
     if (why != "") bad[L] = bad[L] " s" $2 "(" why ")"
   }
   END {
@@ -172,15 +180,20 @@ awk -F'\t' -v limit="$ratio_limit" '
                                  a12[i] = v[L, i, 12]; a13[i] = v[L, i, 13]; a14[i] = v[L, i, 14] }
       ot = v[L, 1, 7]; orr = v[L, 1, 8]
       div = bad[L] failed[L]; ndiv = split(div, tmp, " ")
-      printf "| %s | %s | %s | %s | %.2f/%.1f | %d of %d%s | %.2f (%.2f) | %d | %.1f (%.1f) | %.1f (%.1f) |\n",
-             L, cell(1, 2), cell(3, 4), cell(5, 6), ot, orr, ndiv, n + split(failed[L], tmp2, " "),
-             (div == "" ? "" : ":" div), med(a14, n), mx(a14, n), med(a9, n), med(a10, n), med(a12, n),
+      cm = med(a10, n)
+      printf "| %s | %s | %s | %s | %.2f/%.1f | %s | %d of %d%s | %.2f (%.2f) | %d | %.1f (%.1f) | %s | %.1f (%.1f) |\n",
+             L, cell(1, 2), cell(3, 4), cell(5, 6), ot, orr, (L in gm ? gm[L] : "-"), ndiv,
+             n + split(failed[L], tmp2, " "), (div == "" ? "" : ":" div), med(a14, n), mx(a14, n),
+             med(a9, n), cm, med(a12, n), ((L in gc) && cm > 0 ? sprintf("%.1fx", gc[L] / cm) : "-"),
              mx(a11, n), mx(a13, n)
     }
   }' "$summ"
 echo
-echo "diverged: t / r = d = 100 translation / rotation error above raw odometry's, m = map ratio"
+echo "flagged: diverged = t / r (d = 100 translation / rotation error above raw odometry's) or m (map ratio"
 echo "above $ratio_limit or below 1/$ratio_limit (occupied cells of the best map / of the same scans at"
-echo "the reference poses), c = the map clipped beams (counted, not a divergence by itself)."
+echo "the reference poses), c = the map clipped beams, g = d = 100 translation error above 3x GMapping's"
+echo "(c and g are not divergences by the issue's definition, but a g run's map is usually broken)."
+echo "GMapping columns: issue #12's table (openslam GMapping, 30 particles, update every 1 m / 0.5 rad:"
+echo "its d counts its own, sparser, processed scans; compare with -- --min-translation 1.0 --min-rotation 0.5)."
 echo "Per-run figures: $summ (log seed exit t1 r1 t10 r10 t100 r100 odom_t100 odom_r100 fallbacks"
 echo "cpu rss proc_cpu proc_rss ratio clipped)."

@@ -124,7 +124,9 @@ void Run(const RunOptions& o, RunReport* rep) {
   params.look_ahead.guide_on_poor_match = o.lp_guide_on_poor_match;
   params.matcher = o.matcher;
   params.matcher.odometry_weight = o.odometry_weight;
+  if (o.min_score_fraction >= 0.0f) params.matcher.min_score_fraction = o.min_score_fraction;
   params.observation.scale = o.observation_scale;
+  if (o.weight_scale > 0.0f) params.weight_scale = o.weight_scale;
   params.observation.sigma_hit = o.sigma_hit;
   params.observation.window_cells = o.window_cells;
   const float m2 = o.motion_noise_scale * o.motion_noise_scale;
@@ -163,6 +165,13 @@ void Run(const RunOptions& o, RunReport* rep) {
     float range_max = o.range_max > 0.0f ? o.range_max : scan.max_range_m;
     if (range_max <= 0.0f) range_max = 80.0f;  // CARMEN FLASER: SICK LMS max-range is 81.9 m
     ScanCheck check;
+    if (o.no_return_above > 0.0f) {
+      // The log's no-return marker (e.g. 51.2 m or 81.91 m): such a beam says nothing (no hit,
+      // and nothing about free space: it may have passed through glass or been absorbed).
+      for (int b = 0; b < scan.num_beams; ++b) {
+        if (scan.ranges_m[b] > o.no_return_above) scan.ranges_m[b] = 0.0f;
+      }
+    }
     Status a = laser.Assign(Span<const float>(scan.ranges_m, scan.num_beams), scan.start_angle_rad,
                             scan.angular_resolution_rad, range_max, InvalidRangePolicy::kNoReturn,
                             &check);

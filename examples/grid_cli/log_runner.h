@@ -43,6 +43,12 @@ struct RunOptions {
   int lp_guide_starts = 1;           ///< LP scan-matched: matcher starts per guide (1..3).
   bool lp_guide_on_poor_match = false;  ///< LP scan-matched: guide also from poor matches.
   float odometry_weight = 1.0f;      ///< ScanMatcherParams::odometry_weight.
+  float min_score_fraction = -1.0f;  ///< ScanMatcherParams::min_score_fraction (< 0: default).
+  /// Readings above this [m] are no returns (ignored: no hit, no free space); 0: off. The shared
+  /// CARMEN logs mark no return as 51.1-51.25 m or 81.83-81.91 m; clearing free space along those
+  /// beams erased walls (fans through walls) and made matches fail.
+  float no_return_above = 50.0f;
+  float weight_scale = -1.0f;        ///< GridSlamParams::weight_scale (< 0: the library default).
   ScanMatcherParams matcher;         ///< linear_step / angular_step / refinements / max_evaluations
                                      ///< are taken from here (odometry_weight above wins).
   /// Map check: the processed scans mapped once at the best trajectory's poses and once at the

@@ -5,14 +5,15 @@
 //               [--resolution M] [--map-size M] [--min-translation M] [--min-rotation RAD]
 //               [--beam-step B] [--range-max M] [--usable-range M] [--max-scans N]
 //               [--skip-bad] [--quiet] [--separations 1,10,100] [--motion-noise SCALE]
-//               [--obs-scale S] [--sigma-hit M] [--window W] [--beam-stride S]
+//               [--obs-scale S] [--weight-scale S] [--sigma-hit M] [--window W] [--beam-stride S]
 //               [--lp-sampling odometry|matched] [--lp-mixture E] [--lp-guide-starts N]
 //               [--lp-guide-poor]
 //               [--odometry-weight W]
 //               [--breezy-clockwise]  (BreezySLAM: beam 0 at +fov/2) [--breezy-counts C]
 //               [--breezy-arc-scale S] (2 = BreezySLAM's conversion, 1 = textbook)
 //               [--breezy-half-axle M] [--match-steps M,RAD] [--match-refinements N]
-//               [--match-evaluations N] [--map-check] [--steps-csv FILE]
+//               [--match-evaluations N] [--match-window W] [--match-basin F]
+//               [--match-min-score F] [--no-return-above M] [--map-check] [--steps-csv FILE]
 // Writes PREFIX_map.pgm + PREFIX_map.yaml (ROS map_server), PREFIX_map.png, PREFIX_trajectory.txt
 // and PREFIX.svg (map, best particle path, raw odometry, the log's reference if any), prints the
 // relative-displacement error against the log's reference poses (CARMEN) and the gap between the
@@ -34,13 +35,14 @@ void Usage() {
                "  [--out PREFIX] [--resolution M] [--map-size M] [--min-translation M]\n"
                "  [--min-rotation RAD] [--beam-step B] [--range-max M] [--usable-range M]\n"
                "  [--max-scans N] [--skip-bad] [--quiet] [--separations 1,10,100]\n"
-               "  [--motion-noise SCALE] [--obs-scale S] [--sigma-hit M] [--window W]\n"
+               "  [--motion-noise SCALE] [--obs-scale S] [--weight-scale S] [--sigma-hit M] [--window W]\n"
                "  [--beam-stride S] [--lp-sampling odometry|matched] [--lp-mixture E]\n"
                "  [--lp-guide-starts N] [--lp-guide-poor]\n"
                "  [--odometry-weight W] [--breezy-clockwise] [--breezy-counts C]\n"
                "  [--breezy-arc-scale S] [--breezy-half-axle M] [--match-steps M,RAD]\n"
-               "  [--match-refinements N] [--match-evaluations N] [--map-check]\n"
-               "  [--steps-csv FILE]\n");
+               "  [--match-refinements N] [--match-evaluations N] [--match-window W]\n"
+               "  [--match-basin F] [--match-min-score F] [--no-return-above M (50; 0 = off)]\n"
+               "  [--map-check] [--steps-csv FILE]\n");
 }
 }  // namespace
 
@@ -94,6 +96,9 @@ int main(int argc, char** argv) {
     else if (a == "--breezy-arc-scale") o.stream.breezy.arc_scale = std::strtod(next(), nullptr);
     else if (a == "--breezy-half-axle") o.stream.breezy.half_axle_m = std::strtod(next(), nullptr);
     else if (a == "--obs-scale") o.observation_scale = std::strtof(next(), nullptr);
+    else if (a == "--weight-scale") o.weight_scale = std::strtof(next(), nullptr);
+    else if (a == "--match-min-score") o.min_score_fraction = std::strtof(next(), nullptr);
+    else if (a == "--no-return-above") o.no_return_above = std::strtof(next(), nullptr);
     else if (a == "--sigma-hit") o.sigma_hit = std::strtof(next(), nullptr);
     else if (a == "--window") o.window_cells = std::atoi(next());
     else if (a == "--beam-stride") o.beam_stride = std::atoi(next());
@@ -112,6 +117,8 @@ int main(int argc, char** argv) {
       const char* c = std::strchr(v, ',');
       if (c) o.matcher.angular_step = std::strtof(c + 1, nullptr);
     } else if (a == "--match-refinements") o.matcher.refinements = std::atoi(next());
+    else if (a == "--match-window") o.matcher.window_cells = std::atoi(next());
+    else if (a == "--match-basin") o.matcher.prior_step_fraction = std::strtof(next(), nullptr);
     else if (a == "--match-evaluations") o.matcher.max_evaluations = std::atoi(next());
     else if (a == "--motion-noise") o.motion_noise_scale = std::strtof(next(), nullptr);
     else if (a == "--quiet") o.progress = false;

@@ -437,6 +437,11 @@ TEST_CASE("Bad input returns a Status and leaves the filter unchanged (rng inclu
         bad_params = params;
         bad_params.resample_threshold = 0.0f;
         CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
+        for (const float w : {0.0f, -0.1f, 1.5f, nan}) {
+          bad_params = params;
+          bad_params.weight_scale = w;
+          CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
+        }
         CHECK(before.Equals(slam));
       }
       REQUIRE(slam.Update(path.odometry[t], scan.view()).ok());
@@ -507,6 +512,45 @@ TEST_CASE("Resampling: schemes, Neff, weights reset, copy-on-write sharing after
     CHECK(per_map > 4);
     CHECK(tm.patches_in_use < 8 * per_map);
     CHECK(RefcountsConsistent(slam));
+  }
+}
+
+TEST_CASE("Weight tempering: weight_scale s gives the weights at 1 raised to s, same proposals") {
+  // No resampling, same seed: the proposals do not depend on the weights, so after two steps the
+  // normalised weights at s = 0.25 are those at s = 1 raised to 0.25 (renormalised), and the
+  // particles sit at the same poses.
+  static const Path path = MakeLoop(kMaxPath);
+  for (const Proposal proposal : {Proposal::kOdometry, Proposal::kScanMatching}) {
+    CAPTURE(static_cast<int>(proposal));
+    GridSlamParams params = RoomParams(proposal);
+    params.resample_threshold = 1e-6f;  // never
+    params.weight_scale = 1.0f;
+    Run(slam, params, path, 3);
+    float log_w1[SmallConfig::kParticles];
+    Se2f pose1[SmallConfig::kParticles];
+    const int n = slam.particle_count();
+    const float neff1 = slam.telemetry().neff;
+    for (int i = 0; i < n; ++i) {
+      log_w1[i] = std::log(slam.weight(i));
+      pose1[i] = slam.pose(i);
+    }
+    const int best1 = slam.best_particle();
+    params.weight_scale = 0.25f;
+    Run(slam, params, path, 3);
+    CHECK(slam.best_particle() == best1);  // a monotone transform keeps the order
+    CHECK(slam.telemetry().neff > neff1);  // flatter weights
+    CHECK(neff1 < 0.9f * static_cast<float>(n));  // the weights at s = 1 were not flat already
+    const float log_best = std::log(slam.weight(best1));
+    int compared = 0;
+    for (int i = 0; i < n; ++i) {
+      CHECK(slam.pose(i).x() == pose1[i].x());
+      CHECK(slam.pose(i).theta() == pose1[i].theta());
+      if (log_w1[i] - log_w1[best1] < -60.0f) continue;  // near the -80 clamp of the log-weights
+      CHECK(std::log(slam.weight(i)) - log_best ==
+            doctest::Approx(0.25f * (log_w1[i] - log_w1[best1])).epsilon(1e-3).scale(1.0));
+      ++compared;
+    }
+    CHECK(compared >= 2);
   }
 }
 

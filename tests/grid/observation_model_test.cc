@@ -118,6 +118,73 @@ TEST_CASE("Scan matcher: hill climbing recovers the pose from an offset guess") 
   CHECK(bad.Validate() == Status::InvalidArgument());
 }
 
+TEST_CASE("Scan matcher: the prior sets the basin; a scan mostly in unmapped space still matches") {
+  static RoomMap m;
+  ObservationParams obs;
+  const Se2f truth(2.6f, 2.1f, 0.8f);
+  Build(&m, truth, obs);
+  const Span<const BeamEndpoint> beams(m.beams, static_cast<std::size_t>(m.beam_count));
+  // Odometry 0.2-0.5 m and 0.1-0.4 rad off (a scan a metre after the last, as in the fhw log),
+  // with a prior as broad as the motion model of such a step, centred on the odometry.
+  ScanMatcherParams params;
+  params.prior_step_fraction = 0.5f;
+  ScanMatcherParams fixed = params;
+  fixed.prior_step_fraction = 0.0f;
+  const auto error = [&](const ScanMatchResult& r) {
+    return std::hypot(r.world_T_laser.x() - truth.x(), r.world_T_laser.y() - truth.y()) +
+           std::fabs(r.world_T_laser.theta() - truth.theta());
+  };
+  int wide_ok = 0;
+  int narrow_ok = 0;
+  for (const float dx : {0.2f, 0.3f, 0.4f, 0.5f}) {
+    for (const float dt : {0.1f, 0.2f, 0.3f, 0.4f}) {
+      PosePrior prior;
+      prior.mean = Se2f(truth.x() + dx, truth.y() - 0.5f * dx, truth.theta() - dt);
+      prior.sigma_x = 0.35f;
+      prior.sigma_y = 0.25f;
+      prior.sigma_theta = 0.3f;
+      ScanMatchResult wide;
+      ScanMatchResult narrow;
+      {
+        test::NoHeapScope guard;
+        wide = MatchScan(m.grid, prior.mean, beams, obs, params, &prior);
+        narrow = MatchScan(m.grid, prior.mean, beams, obs, fixed, &prior);
+      }
+      CHECK(wide.evaluations <= params.max_evaluations);
+      // Within a cell and ~1 degree of the truth.
+      if (error(wide) < 0.05f) ++wide_ok;
+      if (error(narrow) < 0.05f) ++narrow_ok;
+    }
+  }
+  MESSAGE("converged from 16 offsets: prior-sized start " << wide_ok << ", fixed 0.05 m / 0.05 rad "
+                                                          << narrow_ok);
+  CHECK(wide_ok >= 14);    // measured 15
+  CHECK(narrow_ok <= 10);  // measured 6: the fixture needs the wider basin
+  // Four of five endpoints pushed three times as far out, into unmapped space: about 0.2 of the
+  // beams can match. Good at the default acceptance (0.1), poor at the former 0.3.
+  static BeamEndpoint mixed[181];
+  const int n = m.beam_count;
+  for (int i = 0; i < n; ++i) {
+    mixed[i] = m.beams[i];
+    if (i % 5 != 0) {
+      mixed[i].hit = 3.0f * m.beams[i].hit;
+      mixed[i].free = 3.0f * m.beams[i].free;
+    }
+  }
+  const Span<const BeamEndpoint> part(mixed, static_cast<std::size_t>(n));
+  const Se2f near(2.63f, 2.08f, 0.79f);
+  const ScanMatchResult r = MatchScan(m.grid, near, part, obs, params);
+  CHECK(ScanMatcherParams().min_score_fraction == doctest::Approx(0.1f));
+  CHECK(r.good);
+  CHECK(std::hypot(r.world_T_laser.x() - truth.x(), r.world_T_laser.y() - truth.y()) < 0.05f);
+  ScanMatcherParams strict = params;
+  strict.min_score_fraction = 0.3f;
+  CHECK(!MatchScan(m.grid, near, part, obs, strict).good);
+  ScanMatcherParams bad;
+  bad.prior_step_fraction = -1.0f;
+  CHECK(bad.Validate() == Status::InvalidArgument());
+}
+
 TEST_CASE("Scan matcher: few hits and beam_stride 2 still give a good match (effective stride)") {
   static RoomMap m;
   ObservationParams obs;

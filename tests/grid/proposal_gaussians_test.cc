@@ -312,6 +312,9 @@ TEST_CASE("Mixture guide: starts that reach the same match give one component") 
   step.params.look_ahead.beam_stride = 6;
   step.params.look_ahead.guide_starts = 3;
   step.params.matcher.angular_step = 0.01f;
+  // The third start ends in a poor match at the former default acceptance (0.3 of the beams);
+  // at today's 0.1 it would be a second, distinct component.
+  step.params.matcher.min_score_fraction = 0.3f;
   step.params.smp_sigma_theta = 0.07f;
   const internal::GridLocalisationModel model = step.Model(room.grid);
   internal::PoseMixture mix;

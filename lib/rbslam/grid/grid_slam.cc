@@ -202,7 +202,8 @@ void GridSlamCore::ProposeOdometry(int i, int slot) {
   GridParticle& p = storage_.particles[static_cast<std::size_t>(i)];
   const PendingScan& scan = storage_.pending[static_cast<std::size_t>(slot)];
   const Se2f x = SampleOdometry(p.world_T_robot, scan.odometry, params_.motion, rng_);
-  p.log_weight += EndpointLogLikelihood(storage_.maps[static_cast<std::size_t>(i)],
+  p.log_weight += params_.weight_scale *
+                  EndpointLogLikelihood(storage_.maps[static_cast<std::size_t>(i)],
                                         x * params_.robot_T_laser, Endpoints(slot),
                                         params_.observation);
   p.world_T_robot = x;
@@ -227,8 +228,8 @@ bool GridSlamCore::ProposeScanMatching(int i, int slot) {
   const float log_eta =
       StencilGaussian(map, matched, predicted, scan.odometry, beams, 1, params_, &g);
   p.world_T_robot = SamplePoseGaussian(g, rng_);
-  // Weight update w_t = w_{t-1} * eta, eta ~ sum_j tau_j * (stencil volume / K).
-  p.log_weight += log_eta;
+  // Weight update w_t = w_{t-1} * eta^weight_scale, eta ~ sum_j tau_j * (stencil volume / K).
+  p.log_weight += params_.weight_scale * log_eta;
   return true;
 }
 
@@ -261,7 +262,7 @@ void GridSlamCore::ProposeLookAhead(int i, int look_ahead_steps, bool newest_cou
   }
   // LP weight: only the newest scan z_{t+k} enters the weight; at the end of the data (Flush) the
   // newest scan was already counted by the previous step, so the weight is unchanged.
-  if (!newest_counted) p.log_weight += r.log_weight_increment;
+  if (!newest_counted) p.log_weight += params_.weight_scale * r.log_weight_increment;
 }
 
 void GridSlamCore::ProcessOldest(int look_ahead_steps) {

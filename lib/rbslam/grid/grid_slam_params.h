@@ -39,6 +39,13 @@ struct GridSlamParams {
   float smp_sigma_xy = 0.02f;       ///< [m]
   float smp_sigma_theta = 0.01f;    ///< [rad]
   LookAheadParams look_ahead;
+  /// Tempering of the importance weights only (GMapping's 1 / ogain, ogain = 3): every log-weight
+  /// increment (OP: log p(z | x, m); SMP: log eta; LP: log of the look-ahead evidence) is
+  /// multiplied by this, the proposals are not (observation.scale shapes both). The beams of a
+  /// scan are not independent, so the product of 180-360 beam likelihoods makes the weights far
+  /// too peaked: on real logs Neff fell to 1-10 of 30 at most steps at 1 (see README, "Real
+  /// buildings"; 0.15 with sigma_hit 0.05 m is about GMapping's 1/3 at lsigma 0.075 m). (0, 1].
+  float weight_scale = 0.15f;
   ResamplingScheme resampling = ResamplingScheme::kSystematic;
   float resample_threshold = 0.5f;  ///< Resample when Neff < this * N (0..1].
   /// A scan is processed only after the robot moved this far since the last processed scan

@@ -7,7 +7,8 @@ namespace rbslam {
 Status ScanMatcherParams::Validate() const {
   if (!std::isfinite(linear_step) || !std::isfinite(angular_step) ||
       !std::isfinite(min_score_fraction) || !std::isfinite(odometry_weight) ||
-      odometry_weight < 0.0f) {
+      odometry_weight < 0.0f || !std::isfinite(prior_step_fraction) ||
+      prior_step_fraction < 0.0f || prior_step_fraction > 4.0f) {
     return Status::InvalidArgument();
   }
   if (linear_step <= 0.0f || angular_step <= 0.0f) return Status::InvalidArgument();
@@ -48,9 +49,28 @@ ScanMatchResult MatchScan(const OccupancyGrid& grid, const Se2f& world_T_laser_g
   float objective = result.score - PriorPenalty(world_T_laser_guess, prior, w);
   float lin = params.linear_step;
   float ang = params.angular_step;
+  int max_refinements = params.refinements;
+  if (prior != nullptr && params.prior_step_fraction > 0.0f) {
+    // Basin from the prior: start at >= prior_step_fraction sigma, halve down to (at most) the
+    // same final step (at most 8 extra halvings: a 256x larger start).
+    const float f = params.prior_step_fraction;
+    const float want_lin = f * std::fmax(prior->sigma_x, prior->sigma_y);
+    const float want_ang = f * prior->sigma_theta;
+    int extra_lin = 0;
+    while (extra_lin < 8 && lin < want_lin) {
+      lin *= 2.0f;
+      ++extra_lin;
+    }
+    int extra_ang = 0;
+    while (extra_ang < 8 && ang < want_ang) {
+      ang *= 2.0f;
+      ++extra_ang;
+    }
+    max_refinements += extra_lin > extra_ang ? extra_lin : extra_ang;
+  }
   int refinements = 0;
   // Bounded: every iteration evaluates 6 poses and either moves or halves the steps.
-  while (refinements <= params.refinements &&
+  while (refinements <= max_refinements &&
          result.evaluations + 6 <= params.max_evaluations) {
     const Se2f& c = result.world_T_laser;
     const Se2f candidates[6] = {

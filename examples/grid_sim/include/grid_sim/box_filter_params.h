@@ -37,6 +37,16 @@ inline GridSlamParams BoxFilterParams(const BoxScenarioParams& scenario, Proposa
   p.observation.usable_range = range;
   // One box face gives only 15-30 of the 180 beams: the matcher scores every prepared beam.
   p.matcher.beam_stride = 1;
+  // The simulated beams have independent Gaussian range noise and the walls are exact, so the
+  // product of beam likelihoods is the right weight: no tempering (the library default 0.15 is
+  // for real scans, whose beam errors are correlated). With 0.15 the paper's LP-20 succeeded in
+  // 4 of the first 9 runs (22 of 30 untempered): the look-ahead weights are what select the
+  // particle that went the right way round the box.
+  p.weight_scale = 1.0f;
+  // The matcher's acceptance as before the real-log default (issue #12): a scan of this world
+  // that matches less than 0.3 of its hits is a wrong pose, not new space (with 0.1 SMP-50
+  // failed the first 4 runs; 14 of 30 at 0.3).
+  p.matcher.min_score_fraction = 0.3f;
   return p;
 }
 
