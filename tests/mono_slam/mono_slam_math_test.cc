@@ -1,4 +1,5 @@
 // The monocular filter's building blocks against brute force and finite differences.
+#include <algorithm>
 #include <cmath>
 
 #include <doctest/doctest.h>
@@ -8,6 +9,7 @@
 #include "rbslam/mono/epipolar_error.h"
 #include "rbslam/mono_slam/inverse_depth.h"
 #include "rbslam/mono_slam/landmark_table.h"
+#include "rbslam/mono_slam/median.h"
 #include "rbslam/mono_slam/motion_proposal.h"
 #include "rbslam/mono_slam/observation_model.h"
 #include "rbslam/mono_slam/scale_estimation.h"
@@ -368,6 +370,44 @@ TEST_CASE("LandmarkTable: sorted insert, find, remove") {
   CHECK(n == 3);
   CHECK(FindLandmark(t, n, 10u) == -1);
   CHECK(FindLandmark(t, n, 40u) == 2);
+}
+
+}  // namespace
+}  // namespace rbslam::mono_slam
+
+namespace rbslam::mono_slam {
+namespace {
+
+TEST_CASE("MedianInPlace: equals the middle of the sorted array (duplicates, sorted, reversed)") {
+  Pcg32 rng(11);
+  float v[200];
+  float sorted[200];
+  int checked = 0;
+  for (int n = 1; n <= 200; ++n) {
+    for (int pattern = 0; pattern < 4; ++pattern) {
+      for (int i = 0; i < n; ++i) {
+        const float x = pattern == 0   ? rng.Uniform(-5.0f, 5.0f)
+                        : pattern == 1 ? static_cast<float>(static_cast<int>(rng.Uniform(0.0f, 4.0f)))
+                        : pattern == 2 ? static_cast<float>(i)
+                                       : static_cast<float>(n - i);
+        v[i] = x;
+        sorted[i] = x;
+      }
+      std::sort(sorted, sorted + n);
+      const float expect = n % 2 == 1 ? sorted[n / 2] : 0.5f * (sorted[n / 2 - 1] + sorted[n / 2]);
+      const float got = MedianInPlace(v, n);
+      if (got != expect) {
+        FAIL("n " << n << " pattern " << pattern << ": " << got << " != " << expect);
+      }
+      // A permutation of the input.
+      std::sort(v, v + n);
+      for (int i = 0; i < n; ++i) {
+        if (v[i] != sorted[i]) FAIL("not a permutation at n " << n);
+      }
+      ++checked;
+    }
+  }
+  CHECK(checked == 800);
 }
 
 }  // namespace
