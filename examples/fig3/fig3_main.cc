@@ -92,6 +92,7 @@ struct Cell {
   long candidates_full = 0;  // step-3 candidates summed over trials
   long candidates_c2f = 0;
   int search_failed = 0;  // searches that returned an error (counted as failures)
+  int c2f_failed = 0;     // the same for the coarse-to-fine search
   double parallax_deg = 0.0;  // median inlier parallax of the scene, summed over trials
 };
 
@@ -158,6 +159,14 @@ bool ParseOptions(int argc, char** argv, Options* o) {
         std::fprintf(stderr, "rbslam_fig3: %s needs 0 < MIN <= MAX\n", a.c_str());
         return false;
       }
+    } else if (a == "--points") {
+      if (!next(&v)) return false;
+      const int x = std::atoi(v);
+      if (x < 5 || x > 64) {
+        std::fprintf(stderr, "rbslam_fig3: --points must be in [5, 64]\n");
+        return false;
+      }
+      o->scene.num_points = static_cast<std::size_t>(x);
     } else if (a == "--max-angle-deg") {
       if (!next(&v)) return false;
       o->scene.max_angle_deg = std::strtof(v, nullptr);
@@ -231,7 +240,8 @@ bool ParseOptions(int argc, char** argv, Options* o) {
           "                   [--ransac-samples N (1000)] [--ransac-threshold-px PX (1)]\n"
           "                   [--tolerance-deg D (1)] [--rates K (7): only 10..10K %%]\n"
           "                   [--depth MIN MAX (2 10 m)] [--baseline MIN MAX (0.1 0.5 m)]\n"
-          "                   [--max-angle-deg A (8)] [--no-opencv] [--no-full] [--no-ransac]\n"
+          "                   [--max-angle-deg A (8)] [--points N (50)] [--no-opencv] [--no-full]\n"
+          "                   [--no-ransac]\n"
           "                   [--c2f-levels L] [--c2f-cells K] [--c2f-last-cells K2] [--c2f-half-cells H]\n"
           "                   [--c2f-points P] [--c2f-refined-blocks B]\n"
           "                   [--c2f-bin-scale B] [--c2f-zp-scale Z] [--c2f-h1 H1] [--c2f-[no-]nms]\n"
@@ -357,6 +367,8 @@ void RunTrial(const Options& o, const SyntheticSceneConfig& scene_config, std::u
         rbslam::test::RotationWithin(g_hypotheses[0].camera1_R_camera2, truth, tol)) {
       ++cell->success[kC2fBest];
     }
+  } else {
+    ++cell->c2f_failed;
   }
 
   // RANSAC + normalised 8-point.
@@ -579,11 +591,12 @@ int main(int argc, char** argv) {
 
   std::printf("rbslam_fig3: Tomono ICRA 2007 Fig. 3 — %d trials per cell, seed %llu\n", o.trials,
               static_cast<unsigned long long>(o.seed));
-  std::printf("scene: 50 points, 320x240 px, f = 300 px, depth %g-%g m, baseline %g-%g m,\n"
+  std::printf("scene: %zu points, 320x240 px, f = 300 px, depth %g-%g m, baseline %g-%g m,\n"
               "       roll/pitch/yaw uniform in +-%g deg; voting grid +-10 deg at 1 deg;\n"
               "       RANSAC-8pt %u samples, Sampson threshold %.2f px; success: all angles "
               "within %.2f deg\n",
-              static_cast<double>(o.scene.min_depth_m), static_cast<double>(o.scene.max_depth_m),
+              o.scene.num_points, static_cast<double>(o.scene.min_depth_m),
+              static_cast<double>(o.scene.max_depth_m),
               static_cast<double>(o.scene.min_baseline_m),
               static_cast<double>(o.scene.max_baseline_m),
               static_cast<double>(o.scene.max_angle_deg), o.ransac_samples, static_cast<double>(o.ransac_threshold_px),
@@ -657,6 +670,8 @@ int main(int argc, char** argv) {
     }
     std::printf("\n%-22s", "full search errors");
     for (int k = 0; k < g_rates; ++k) std::printf("%7d", cells[si][k].search_failed);
+    std::printf("\n%-22s", "c2f search errors");
+    for (int k = 0; k < g_rates; ++k) std::printf("%7d", cells[si][k].c2f_failed);
     std::printf("\n");
   }
 
