@@ -22,6 +22,16 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD_DIR" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
     -DRBSLAM_BUILD_TESTS=OFF -DRBSLAM_BUILD_EXAMPLES=ON
 fi
-cmake --build "$BUILD_DIR" -j "$JOBS" --target "$DEMO_TARGET"
+cmake --build "$BUILD_DIR" -j "$JOBS" --target "$DEMO_TARGET" rbslam_mono_cli rbslam_mono_synth
 echo "demo.sh: running $DEMO_PROGRAM $*"
-exec "$BUILD_DIR/$DEMO_PROGRAM" "$@"
+"$BUILD_DIR/$DEMO_PROGRAM" "$@"
+
+# The monocular chain on images: frames rendered by rbslam_mono_synth (a camera sliding
+# sideways while its yaw swings, EuRoC layout with an IMU), then rbslam_mono: KLT tracks ->
+# the filter -> trajectory, landmarks, map.svg, ATE against the rendered ground truth.
+MONO_DIR=$BUILD_DIR/demo_mono
+echo
+echo "== rbslam_mono on a rendered image sequence (examples/mono_cli): $MONO_DIR"
+"$BUILD_DIR/examples/mono_cli/rbslam_mono_synth" --motion wobble --frames 90 --euroc --out "$MONO_DIR/frames"
+"$BUILD_DIR/examples/mono_cli/rbslam_mono" --euroc "$MONO_DIR/frames" --gyro --quiet --out "$MONO_DIR/out"
+echo "demo.sh: map: $MONO_DIR/out/map.svg (real images: rbslam_mono --tsukuba DIR, examples/mono_cli/README.md)"
