@@ -29,9 +29,9 @@
 #include "mono_eval/evaluate.h"
 #include "mono_eval/svg_plot.h"
 #include "mono_sim/scene.h"
-#include "rbslam/mono/bearing_set.h"
-#include "rbslam/mono/hypothesis_refinement.h"
+#include "rbslam/base/static_vector.h"
 #include "rbslam/mono/ransac_eight_point.h"
+#include "rbslam/mono_slam/ransac_hypotheses.h"
 #include "rbslam/mono_slam/mono_slam.h"
 
 namespace {
@@ -47,7 +47,7 @@ constexpr double kRadToDeg = 57.29577951308232;
 // 4096 trajectory nodes, 8 hypotheses (~1.2 MB: static storage).
 using Fig4Config = MonoSlamConfig<20, 64, 256, 4096, 4096, 8>;
 MonoSlam<Fig4Config> g_slam;
-mono::RansacEightPoint g_ransac;
+mono_slam::RansacHypotheses g_ransac;
 
 enum class Row : int {
   kPaper = 0,
@@ -349,15 +349,13 @@ struct RunResult {
 double g_true_deg = 2.0;  // a hypothesis is "true" when its rotation is within this of the truth
 
 /// The RANSAC row's hypothesis between the reference key frame `ref` and `cur` (bearings,
-/// sorted by track id). False when RANSAC finds nothing.
+/// sorted by track id): the library's RansacHypotheses (ransac_hypotheses.h) on their common
+/// tracks. False when RANSAC finds nothing.
 bool RansacHypothesis(const std::vector<BearingObservation>& ref,
                       const std::vector<BearingObservation>& cur, const MonoSlamParams& params,
                       const Options& o, mono::MotionHypothesis* out) {
   static Vec3f q1[64];
   static Vec3f q2[64];
-  static float soa1[3][64];
-  static float soa2[3][64];
-  bool mask[64];
   int n = 0;
   std::size_t a = 0;
   for (const BearingObservation& c : cur) {
@@ -371,53 +369,18 @@ bool RansacHypothesis(const std::vector<BearingObservation>& ref,
   if (n < 8) return false;
   mono::RansacEightPointConfig rc;
   rc.num_samples = o.ransac_samples;
-  const Span<const Vec3f> s1(q1, static_cast<std::size_t>(n));
-  const Span<const Vec3f> s2(q2, static_cast<std::size_t>(n));
-  const Result<mono::RansacEightPointResult> r =
-      g_ransac.Estimate(s1, s2, rc, {}, Span<bool>(mask, static_cast<std::size_t>(n)));
-  if (!r.ok()) return false;
-  mono::MotionHypothesis h;
-  h.camera1_R_camera2 = r->best.camera1_R_camera2;
-  h.camera1_t_camera2 = r->best.camera1_t_camera2.normalized();
-  std::uint64_t bits = 0;
-  for (int i = 0; i < n; ++i) {
-    if (mask[i]) bits |= mono::Bit(i);
-    for (int k = 0; k < 3; ++k) {
-      soa1[k][i] = q1[i](k);
-      soa2[k][i] = q2[i](k);
-    }
+  g_ransac.Configure(rc, o.ransac_refine);
+  StaticVector<mono::MotionHypothesis, 1> hyps;
+  std::uint32_t samples = 0;
+  if (!g_ransac
+           .Run(Span<const Vec3f>(q1, static_cast<std::size_t>(n)),
+                Span<const Vec3f>(q2, static_cast<std::size_t>(n)),
+                mono::RotationSearchRegion::Identity(params.search_half_range_deg, params.search_step_deg),
+                params, &hyps, &samples)
+           .ok()) {
+    return false;
   }
-  h.inlier_mask = bits;
-  h.inlier_count = static_cast<std::uint8_t>(mono::PopCount(bits));
-  h.score = static_cast<std::uint16_t>(h.inlier_count);
-  mono::BearingSet bs;
-  for (int k = 0; k < 3; ++k) {
-    bs.q1[k] = soa1[k];
-    bs.q2[k] = soa2[k];
-  }
-  bs.count = n;
-  // Covariance σ²(JᵀJ)⁻¹ of the Sampson problem on RANSAC's inliers, evaluated at RANSAC's pose
-  // (0 iterations: the paper's "best", not re-fitted) or after LM (--ransac-refine).
-  mono::RefinedMotion rm;
-  const int iterations = o.ransac_refine ? 10 : 0;
-  if (mono::RefineMotion(bs, bits, h.camera1_R_camera2, h.camera1_t_camera2, iterations,
-                         params.search.bearing_sigma_rad, &rm)
-          .ok()) {
-    h.covariance = rm.covariance;
-    h.rms_error = rm.rms_error;
-    if (o.ransac_refine) {
-      h.camera1_R_camera2 = rm.camera1_R_camera2;
-      h.camera1_t_camera2 = rm.camera1_t_camera2;
-      h.flags = mono::kHypothesisRefined;
-    }
-  } else {
-    // Singular normal matrix (too few or degenerate inliers): 1° per rotation axis, 5° per
-    // direction axis.
-    h.covariance.setZero();
-    for (int k = 0; k < 3; ++k) h.covariance(k, k) = 0.0175f * 0.0175f;
-    for (int k = 3; k < 5; ++k) h.covariance(k, k) = 0.0873f * 0.0873f;
-  }
-  *out = h;
+  *out = hyps[0];
   return true;
 }
 

@@ -24,6 +24,11 @@ class RansacHypotheses final : public PoseSearchRunner {
 
   /// Restarts the estimator's generator (the same seed and frames give the same hypotheses).
   void Reseed(std::uint64_t seed) { ransac_.Reseed(seed); }
+  /// Replaces the configuration (takes effect at the next Run).
+  void Configure(const mono::RansacEightPointConfig& config, bool refine) {
+    config_ = config;
+    refine_ = refine;
+  }
 
   /// One hypothesis (NotFound when RANSAC finds no pose); `region` is not used; `rotations`
   /// receives the number of samples drawn.
