@@ -22,7 +22,7 @@ rbslam_relaxed(rbslam_mono_cli)
 
 # Synthetic sequences for the tests (TUM layout, PGM frames).
 add_executable(rbslam_mono_synth synth_main.cc)
-target_link_libraries(rbslam_mono_synth PRIVATE rbslam::geometry)
+target_link_libraries(rbslam_mono_synth PRIVATE rbslam::geometry rbslam_mono_eval)
 rbslam_relaxed(rbslam_mono_synth)
 
 if(RBSLAM_BUILD_TESTS)

@@ -1,6 +1,6 @@
-# Runs EXE with ARGS (a ;-list) after removing CHECK_FILE, checks the exit code equals
-# EXPECT_RC, that stdout+stderr match REGEX and that CHECK_FILE was written with at least one
-# pose line.
+# Runs EXE with ARGS (a ;-list) after removing CHECK_FILE; checks the exit code equals
+# EXPECT_RC, that stdout+stderr match REGEX and that CHECK_FILE holds at least MIN_POSES
+# (default 2) pose lines. Used by rbslam_mono's and rbslam_mono_opencv's ctest cases.
 file(REMOVE ${CHECK_FILE})
 execute_process(COMMAND ${EXE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
@@ -16,7 +16,10 @@ if(NOT EXISTS ${CHECK_FILE})
 endif()
 file(STRINGS ${CHECK_FILE} lines REGEX "^[0-9]")
 list(LENGTH lines n)
-if(n LESS 2)
-  message(FATAL_ERROR "${CHECK_FILE}: ${n} pose lines, expected at least 2")
+if(NOT DEFINED MIN_POSES)
+  set(MIN_POSES 2)
+endif()
+if(n LESS MIN_POSES)
+  message(FATAL_ERROR "${CHECK_FILE}: ${n} pose lines, expected at least ${MIN_POSES}")
 endif()
 message("${CHECK_FILE}: ${n} poses")

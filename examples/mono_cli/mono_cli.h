@@ -72,9 +72,6 @@ void Usage(FILE* f);
 /// Returns kExitOk or kExitArgs (message printed); --help prints the usage and exits 0.
 int ParseArgs(int argc, char** argv, Options* o);
 
-/// mkdir -p.
-bool MakeDir(const std::string& dir);
-
 // Everything the run needs from its input.
 struct InputData {
   std::unique_ptr<port_file::FrameSource> source;

@@ -148,19 +148,6 @@ int OpenInput(const Options& o, InputData* in) {
   return kExitOk;
 }
 
-bool MakeDir(const std::string& dir) {
-  for (std::size_t pos = 1; pos <= dir.size(); ++pos) {
-    if (pos < dir.size() && dir[pos] != '/') continue;
-    const std::string part = dir.substr(0, pos);
-    struct stat st;
-    if (stat(part.c_str(), &st) == 0) {
-      if (!S_ISDIR(st.st_mode)) return false;
-    } else if (mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
-      return false;
-    }
-  }
-  return true;
-}
 
 bool IntegrateGyro(const std::vector<port_file::ImuSample>& imu, const Mat3d& body_R_camera,
                    double t0, double t1, std::size_t* cursor, So3f* out) {

@@ -20,6 +20,7 @@
 
 #include "mono_cli.h"
 #include "mono_eval/evaluate.h"
+#include "mono_eval/report.h"
 #include "mono_eval/svg_plot.h"
 #include "rbslam/mono_slam/ransac_hypotheses.h"
 #include "rbslam/port_file/image_resize.h"
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
                  cam.width(), cam.height(), kMaxWidth, kMaxHeight);
     return kExitData;
   }
-  if (!MakeDir(o.out)) {
+  if (!mono_eval::MakeDirs(o.out)) {
     std::fprintf(stderr, "rbslam_mono: --out %s: cannot create the folder\n", o.out.c_str());
     return kExitData;
   }
@@ -444,12 +445,7 @@ int main(int argc, char** argv) {
       mono_eval::EvalResult fr;
       std::string ferr;
       if (mono_eval::Evaluate(gt, est_frames, eo, &fr, &ferr).ok()) {
-        std::printf("ATE (Sim(3), %zu frames): rmse %.2f cm = %.2f %% of the %.3f m path "
-                    "(mean %.2f cm, max %.2f cm), scale %.4f\n",
-                    fr.ate.count, 100 * fr.ate.rmse_m, fr.ate.rmse_percent, fr.ate.path_length_m,
-                    100 * fr.ate.mean_m, 100 * fr.ate.max_m, fr.alignment.gt_S_est.scale);
-        std::printf("RPE (consecutive frames, %zu pairs): trans rmse %.2f cm, rot rmse %.2f deg\n",
-                    fr.rpe.count, 100 * fr.rpe.trans_rmse_m, fr.rpe.rot_rmse_rad * 180.0 / M_PI);
+        mono_eval::PrintAteRpe(stdout, fr, "frames");
       } else {
         std::printf("ATE (frames): not computed (%s)\n", ferr.c_str());
       }
@@ -464,17 +460,8 @@ int main(int argc, char** argv) {
     if (es.ok()) {
       aligned = true;
       S = er.alignment.gt_S_est;
-      std::printf("ATE (Sim(3), %zu key frames): rmse %.2f cm = %.2f %% of the %.3f m path "
-                  "(mean %.2f cm, max %.2f cm), scale %.4f\n",
-                  er.ate.count, 100 * er.ate.rmse_m, er.ate.rmse_percent, er.ate.path_length_m,
-                  100 * er.ate.mean_m, 100 * er.ate.max_m, S.scale);
-      std::printf("RPE (consecutive key frames, %zu pairs): trans rmse %.2f cm, rot rmse %.2f deg\n",
-                  er.rpe.count, 100 * er.rpe.trans_rmse_m, er.rpe.rot_rmse_rad * 180.0 / M_PI);
-      char cap[256];
-      std::snprintf(cap, sizeof cap, "ATE %.2f cm = %.2f %% of %.2f m (Sim(3), %zu key frames)",
-                    100 * er.ate.rmse_m, er.ate.rmse_percent, er.ate.path_length_m,
-                    er.ate.count);
-      plot.captions.push_back(cap);
+      mono_eval::PrintAteRpe(stdout, er, "key frames");
+      plot.captions.push_back(mono_eval::AteCaption(er, "key frames"));
     } else {
       std::printf("ATE: not computed (%s)\n", err.c_str());
     }

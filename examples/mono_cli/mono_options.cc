@@ -5,28 +5,11 @@
 #include <cstring>
 
 #include "mono_cli.h"
+#include "mono_eval/report.h"
 
 namespace rbslam::mono_cli {
 namespace {
 
-bool ParseDouble(const char* s, double* v) {
-  if (s == nullptr || *s == '\0') return false;
-  char* end = nullptr;
-  errno = 0;
-  const double d = std::strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !std::isfinite(d)) return false;
-  *v = d;
-  return true;
-}
-bool ParseLong(const char* s, long lo, long hi, long* v) {
-  if (s == nullptr || *s == '\0') return false;
-  char* end = nullptr;
-  errno = 0;
-  const long d = std::strtol(s, &end, 10);
-  if (errno != 0 || end == s || *end != '\0' || d < lo || d > hi) return false;
-  *v = d;
-  return true;
-}
 
 }  // namespace
 
@@ -95,14 +78,14 @@ int ParseArgs(int argc, char** argv, Options* o) {
     };
     auto number = [&](double* dst, bool* flag) {
       double d;
-      if (!need() || !ParseDouble(v, &d)) return false;
+      if (!need() || !mono_eval::ParseDouble(v, -1e300, 1e300, &d)) return false;
       *dst = d;
       if (flag != nullptr) *flag = true;
       ++i;
       return true;
     };
     auto integer = [&](long lo, long hi, long* dst) {
-      if (!need() || !ParseLong(v, lo, hi, dst)) return false;
+      if (!need() || !mono_eval::ParseLong(v, lo, hi, dst)) return false;
       ++i;
       return true;
     };

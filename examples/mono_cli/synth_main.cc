@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "mono_eval/report.h"
 #include "rbslam/geometry/se3.h"
 
 namespace {
@@ -144,15 +145,6 @@ rbslam::Mat3d BodyRCamera() {
   return r;
 }
 
-/// mkdir -p.
-bool MakeDirs(const std::string& dir) {
-  for (std::size_t pos = 1; pos <= dir.size(); ++pos) {
-    if (pos < dir.size() && dir[pos] != '/') continue;
-    if (mkdir(dir.substr(0, pos).c_str(), 0755) != 0 && errno != EEXIST) return false;
-  }
-  return true;
-}
-
 bool WritePgm(const std::string& path, const std::uint8_t* img) {
   FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return false;
@@ -165,8 +157,8 @@ bool WritePgm(const std::string& path, const std::uint8_t* img) {
 /// (200 Hz, exact gyro in body axes), mav0/state_groundtruth_estimate0/data.csv (world_T_body).
 int WriteEuroc(const std::string& out, const std::string& motion, int frames) {
   const std::string mav0 = out + "/mav0";
-  if (!MakeDirs(mav0 + "/cam0/data") || !MakeDirs(mav0 + "/imu0") ||
-      !MakeDirs(mav0 + "/state_groundtruth_estimate0")) {
+  if (!rbslam::mono_eval::MakeDirs(mav0 + "/cam0/data") || !rbslam::mono_eval::MakeDirs(mav0 + "/imu0") ||
+      !rbslam::mono_eval::MakeDirs(mav0 + "/state_groundtruth_estimate0")) {
     std::fprintf(stderr, "rbslam_mono_synth: cannot create %s\n", mav0.c_str());
     return 3;
   }
@@ -272,7 +264,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (euroc) return WriteEuroc(out, motion, static_cast<int>(frames));
-  if (!MakeDirs(out + "/rgb")) {
+  if (!rbslam::mono_eval::MakeDirs(out + "/rgb")) {
     std::fprintf(stderr, "rbslam_mono_synth: cannot create %s/rgb\n", out.c_str());
     return 3;
   }

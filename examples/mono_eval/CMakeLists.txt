@@ -11,7 +11,8 @@ set(RBSLAM_MONO_EVAL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/alignment.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/src/metrics.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/src/evaluate.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/svg_plot.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/svg_plot.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/report.cc)
 add_library(rbslam_mono_eval STATIC ${RBSLAM_MONO_EVAL_SOURCES})
 target_include_directories(rbslam_mono_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rbslam_mono_eval PUBLIC rbslam::base rbslam::geometry)

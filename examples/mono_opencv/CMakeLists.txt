@@ -59,7 +59,7 @@ if(RBSLAM_BUILD_TESTS)
                      "-DARGS=--tsukuba;${_tsukuba};--half;--max-frames;40;--quiet;--out;${_out}"
                      -DEXPECT_RC=0 "-DREGEX=frames 40, localised 40 .*ATE \\(Sim\\(3\\), 40 frames\\).*wrote "
                      -DCHECK_FILE=${_out}/trajectory.txt
-                     -DMIN_POSES=40 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
+                     -DMIN_POSES=40 -P ${PROJECT_SOURCE_DIR}/examples/mono_cli/check_run.cmake)
     set_tests_properties(mono_opencv_tsukuba_short PROPERTIES TIMEOUT 60)
     # Three frames of a slow start: no pair with enough parallax, exit 4.
     rbslam_mono_opencv_case(never_initialised 4 "never initialised"

@@ -24,6 +24,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "mono_eval/evaluate.h"
+#include "mono_eval/report.h"
 #include "mono_eval/svg_plot.h"
 #include "mono_eval/trajectory_io.h"
 #include "opencv_vo.h"
@@ -94,26 +95,6 @@ void Usage(FILE* f) {
       d.kf_tracked_fraction, d.tri_min_parallax_deg, d.fb_threshold_px, d.retriangulate_factor);
 }
 
-bool ParseDouble(const char* s, double lo, double hi, double* v) {
-  if (s == nullptr || *s == '\0') return false;
-  char* end = nullptr;
-  errno = 0;
-  const double d = std::strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !std::isfinite(d) || d < lo || d > hi) {
-    return false;
-  }
-  *v = d;
-  return true;
-}
-bool ParseLong(const char* s, long lo, long hi, long* v) {
-  if (s == nullptr || *s == '\0') return false;
-  char* end = nullptr;
-  errno = 0;
-  const long d = std::strtol(s, &end, 10);
-  if (errno != 0 || end == s || *end != '\0' || d < lo || d > hi) return false;
-  *v = d;
-  return true;
-}
 
 int ParseArgs(int argc, char** argv, Options* o) {
   auto bad = [](const char* opt, const char* msg) {
@@ -140,7 +121,7 @@ int ParseArgs(int argc, char** argv, Options* o) {
     } else if (is("--half")) {
       o->half = true;
     } else if (is("--retriangulate")) {
-      if (!ParseDouble(v, 0, 100, &d) || (d > 0 && d < 1)) return bad(a, "needs 0 or a number in 1..100");
+      if (!mono_eval::ParseDouble(v, 0, 100, &d) || (d > 0 && d < 1)) return bad(a, "needs 0 or a number in 1..100");
       o->vo.retriangulate_factor = d;
       ++i;
     } else if (is("--subpixel")) {
@@ -148,41 +129,41 @@ int ParseArgs(int argc, char** argv, Options* o) {
     } else if (is("--quiet")) {
       o->quiet = true;
     } else if (is("--max-frames")) {
-      if (!ParseLong(v, 1, 100000000L, &n)) return bad(a, "needs an integer >= 1");
+      if (!mono_eval::ParseLong(v, 1, 100000000L, &n)) return bad(a, "needs an integer >= 1");
       o->max_frames = n;
       ++i;
     } else if (is("--features")) {
-      if (!ParseLong(v, 8, 5000, &n)) return bad(a, "needs an integer in 8..5000");
+      if (!mono_eval::ParseLong(v, 8, 5000, &n)) return bad(a, "needs an integer in 8..5000");
       o->vo.features = static_cast<int>(n);
       ++i;
     } else if (is("--min-distance")) {
-      if (!ParseDouble(v, 1, 200, &d)) return bad(a, "needs a number in 1..200");
+      if (!mono_eval::ParseDouble(v, 1, 200, &d)) return bad(a, "needs a number in 1..200");
       o->vo.min_distance_px = d;
       o->min_distance_set = true;
       ++i;
     } else if (is("--init-parallax")) {
-      if (!ParseDouble(v, 0.1, 45, &d)) return bad(a, "needs a number in 0.1..45");
+      if (!mono_eval::ParseDouble(v, 0.1, 45, &d)) return bad(a, "needs a number in 0.1..45");
       o->vo.init_min_parallax_deg = d;
       ++i;
     } else if (is("--pnp-threshold")) {
-      if (!ParseDouble(v, 0.1, 50, &d)) return bad(a, "needs a number in 0.1..50");
+      if (!mono_eval::ParseDouble(v, 0.1, 50, &d)) return bad(a, "needs a number in 0.1..50");
       o->vo.pnp_threshold_px = d;
       o->vo.outlier_drop_px = 2 * d;
       ++i;
     } else if (is("--kf-baseline")) {
-      if (!ParseDouble(v, 0.001, 10, &d)) return bad(a, "needs a number in 0.001..10");
+      if (!mono_eval::ParseDouble(v, 0.001, 10, &d)) return bad(a, "needs a number in 0.001..10");
       o->vo.kf_baseline_ratio = d;
       ++i;
     } else if (is("--kf-fraction")) {
-      if (!ParseDouble(v, 0, 1, &d)) return bad(a, "needs a number in 0..1");
+      if (!mono_eval::ParseDouble(v, 0, 1, &d)) return bad(a, "needs a number in 0..1");
       o->vo.kf_tracked_fraction = d;
       ++i;
     } else if (is("--tri-parallax")) {
-      if (!ParseDouble(v, 0, 45, &d)) return bad(a, "needs a number in 0..45");
+      if (!mono_eval::ParseDouble(v, 0, 45, &d)) return bad(a, "needs a number in 0..45");
       o->vo.tri_min_parallax_deg = d;
       ++i;
     } else if (is("--fb")) {
-      if (!ParseDouble(v, 0, 100, &d)) return bad(a, "needs a number in 0..100");
+      if (!mono_eval::ParseDouble(v, 0, 100, &d)) return bad(a, "needs a number in 0..100");
       o->vo.fb_threshold_px = d;
       ++i;
     } else {
@@ -199,19 +180,6 @@ int ParseArgs(int argc, char** argv, Options* o) {
   return kExitOk;
 }
 
-bool MakeDir(const std::string& dir) {  // mkdir -p
-  for (std::size_t pos = 1; pos <= dir.size(); ++pos) {
-    if (pos < dir.size() && dir[pos] != '/') continue;
-    const std::string part = dir.substr(0, pos);
-    struct stat st;
-    if (stat(part.c_str(), &st) == 0) {
-      if (!S_ISDIR(st.st_mode)) return false;
-    } else if (mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
-      return false;
-    }
-  }
-  return true;
-}
 
 // camera_T_world (OpenCV) -> world_T_camera (TUM).
 Se3d ToWorldTCamera(const mono_opencv::Pose& p) {
@@ -304,7 +272,7 @@ int main(int argc, char** argv) {
       return kExitArgs;
     }
   }
-  if (!MakeDir(o.out)) {
+  if (!mono_eval::MakeDirs(o.out)) {
     std::fprintf(stderr, "rbslam_mono_opencv: --out %s: cannot create the folder\n",
                  o.out.c_str());
     return kExitData;
@@ -453,17 +421,8 @@ int main(int argc, char** argv) {
     if (mono_eval::Evaluate(gt, est, eo, &er, &err).ok()) {
       aligned = true;
       S = er.alignment.gt_S_est;
-      std::printf("ATE (Sim(3), %zu frames): rmse %.2f cm = %.2f %% of the %.3f m path "
-                  "(mean %.2f cm, max %.2f cm), scale %.4f\n",
-                  er.ate.count, 100 * er.ate.rmse_m, er.ate.rmse_percent, er.ate.path_length_m,
-                  100 * er.ate.mean_m, 100 * er.ate.max_m, S.scale);
-      std::printf("RPE (consecutive frames, %zu pairs): trans rmse %.2f cm, rot rmse %.2f deg\n",
-                  er.rpe.count, 100 * er.rpe.trans_rmse_m, er.rpe.rot_rmse_rad * 180.0 / M_PI);
-      char cap[256];
-      std::snprintf(cap, sizeof cap, "ATE %.2f cm = %.2f %% of %.2f m (Sim(3), %zu frames)",
-                    100 * er.ate.rmse_m, er.ate.rmse_percent, er.ate.path_length_m,
-                    er.ate.count);
-      plot.captions.push_back(cap);
+      mono_eval::PrintAteRpe(stdout, er, "frames");
+      plot.captions.push_back(mono_eval::AteCaption(er, "frames"));
     } else {
       std::printf("ATE: not computed (%s)\n", err.c_str());
     }
@@ -471,13 +430,7 @@ int main(int argc, char** argv) {
     // key frames only).
     mono_eval::EvalResult kr;
     if (mono_eval::Evaluate(gt, est_kf, eo, &kr, &err).ok()) {
-      std::printf("ATE (Sim(3), %zu key frames): rmse %.2f cm = %.2f %% of the %.3f m path "
-                  "(mean %.2f cm, max %.2f cm), scale %.4f\n",
-                  kr.ate.count, 100 * kr.ate.rmse_m, kr.ate.rmse_percent, kr.ate.path_length_m,
-                  100 * kr.ate.mean_m, 100 * kr.ate.max_m, kr.alignment.gt_S_est.scale);
-      std::printf("RPE (consecutive key frames, %zu pairs): trans rmse %.2f cm, rot rmse %.2f "
-                  "deg\n",
-                  kr.rpe.count, 100 * kr.rpe.trans_rmse_m, kr.rpe.rot_rmse_rad * 180.0 / M_PI);
+      mono_eval::PrintAteRpe(stdout, kr, "key frames");
     }
     mono_eval::PlotPath gp;
     for (const auto& p : gt) gp.positions.push_back(p.world_T_body.translation());
