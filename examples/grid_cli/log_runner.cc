@@ -111,6 +111,8 @@ void Run(const RunOptions& o, RunReport* rep) {
   params.seed = o.seed;
   params.min_translation = o.min_translation;
   params.min_rotation = o.min_rotation;
+  if (o.max_odom_translation > 0.0f) params.max_translation_increment = o.max_odom_translation;
+  if (o.max_odom_rotation > 0.0f) params.max_rotation_increment = o.max_odom_rotation;
   params.observation.beam_step = o.beam_step;
   params.observation.usable_range = o.usable_range;
   params.map_update.usable_range = o.usable_range;
@@ -145,6 +147,7 @@ void Run(const RunOptions& o, RunReport* rep) {
   std::vector<StoredScan> stored_scans;
   std::vector<StepRecord> steps;
   bool initialised = false;
+  Se2f carried;  // odometry of scans rejected with --skip-bad, composed into the next increment
   Status s;
   int n = 0;
   while ((s = stream.Next(&scan)).ok()) {
@@ -164,6 +167,9 @@ void Run(const RunOptions& o, RunReport* rep) {
     }
     float range_max = o.range_max > 0.0f ? o.range_max : scan.max_range_m;
     if (range_max <= 0.0f) range_max = 80.0f;  // CARMEN FLASER: SICK LMS max-range is 81.9 m
+    const Se2f u = carried * Se2f(static_cast<float>(scan.odometry_increment.x),
+                                  static_cast<float>(scan.odometry_increment.y),
+                                  static_cast<float>(scan.odometry_increment.theta));
     ScanCheck check;
     if (o.no_return_above > 0.0f) {
       // The log's no-return marker (e.g. 51.2 m or 81.91 m): such a beam says nothing (no hit,
@@ -182,23 +188,38 @@ void Run(const RunOptions& o, RunReport* rep) {
       rep->error = Where(o.log_path.c_str(), scan.line, why);
       if (!o.skip_bad_scans) return;
       ++rep->scans_rejected;
+      carried = u;  // the skipped scan's odometry goes into the next increment
       continue;
     }
-    const Se2f u(static_cast<float>(scan.odometry_increment.x),
-                 static_cast<float>(scan.odometry_increment.y),
-                 static_cast<float>(scan.odometry_increment.theta));
     const double u0 = ThreadCpuSeconds();
-    const Status st = slam.Update(u, laser.view());
+    ScanCheck ucheck;
+    const Status st = slam.Update(u, laser.view(), &ucheck);
     rep->update_ms.push_back(1e3 * (ThreadCpuSeconds() - u0));
     if (!st.ok()) {
-      char why[160];
-      std::snprintf(why, sizeof(why), "filter rejected the scan / odometry increment (%s)", st.str());
+      char why[240];
+      if (ucheck.problem == ScanProblem::kOdometryJump) {
+        std::snprintf(why, sizeof(why),
+                      "odometry increment %.3f m / %.3f rad exceeds the limit %.2f m / %.2f rad "
+                      "(--max-odom-translation / --max-odom-rotation; with --skip-bad the "
+                      "increment is dropped) (%s)",
+                      static_cast<double>(std::hypot(u.x(), u.y())),
+                      static_cast<double>(std::fabs(u.theta())),
+                      static_cast<double>(params.max_translation_increment),
+                      static_cast<double>(params.max_rotation_increment), st.str());
+      } else {
+        std::snprintf(why, sizeof(why), "filter rejected the scan / odometry increment (%s: %s)",
+                      ScanProblemName(ucheck.problem), st.str());
+      }
       rep->error = Where(o.log_path.c_str(), scan.line, why);
       if (!o.skip_bad_scans) return;
       ++rep->scans_rejected;
+      // A bad scan's odometry is carried into the next increment; an implausible increment
+      // (above the limits) is dropped, since carrying it would reject every later scan too.
       // Keep the scan index bookkeeping aligned with Update() calls that succeeded only.
+      carried = ucheck.problem == ScanProblem::kOdometryJump ? Se2f() : u;
       continue;
     }
+    carried = Se2f();
     reference_by_scan.push_back(scan.reference_pose);
     line_by_scan.push_back(scan.line);
     steps.emplace_back();

@@ -25,12 +25,16 @@ struct RunOptions {
   float map_size = 256.0f;           ///< [m] square map side, centred on the start pose (<= 256).
   float min_translation = 0.2f;      ///< [m] process a scan after this much travel...
   float min_rotation = 0.15f;        ///< [rad] ...or this much turning.
+  float max_odom_translation = 0.0f; ///< [m] GridSlamParams::max_translation_increment (0: default).
+  float max_odom_rotation = 0.0f;    ///< [rad] GridSlamParams::max_rotation_increment (0: default).
   int beam_step = 1;
   float range_max = 0.0f;            ///< [m] 0: from the log, or 80 m for CARMEN FLASER.
   float usable_range = 20.0f;        ///< [m] hits farther than this only clear free space.
   int max_scans = 0;                 ///< 0: all.
   bool progress = true;
-  bool skip_bad_scans = false;       ///< Continue after a scan the filter rejects.
+  bool skip_bad_scans = false;       ///< Continue after a scan the filter rejects (a bad scan's
+                                     ///< odometry is carried into the next increment; an
+                                     ///< increment above the limits is dropped).
   std::string out_prefix;            ///< Empty: write nothing.
   std::vector<int> eval_separations = {1, 10, 100};
   float motion_noise_scale = 1.0f;   ///< Scales the filter's odometry-model std-devs.

@@ -14,6 +14,7 @@
 //               [--breezy-half-axle M] [--match-steps M,RAD] [--match-refinements N]
 //               [--match-evaluations N] [--match-window W] [--match-basin F]
 //               [--match-min-score F] [--no-return-above M] [--map-check] [--steps-csv FILE]
+//               [--max-odom-translation M] [--max-odom-rotation RAD]
 // Writes PREFIX_map.pgm + PREFIX_map.yaml (ROS map_server), PREFIX_map.png, PREFIX_trajectory.txt
 // and PREFIX.svg (map, best particle path, raw odometry, the log's reference if any), prints the
 // relative-displacement error against the log's reference poses (CARMEN) and the gap between the
@@ -42,7 +43,8 @@ void Usage() {
                "  [--breezy-arc-scale S] [--breezy-half-axle M] [--match-steps M,RAD]\n"
                "  [--match-refinements N] [--match-evaluations N] [--match-window W]\n"
                "  [--match-basin F] [--match-min-score F] [--no-return-above M (50; 0 = off)]\n"
-               "  [--map-check] [--steps-csv FILE]\n");
+               "  [--map-check] [--steps-csv FILE] [--max-odom-translation M (5)]\n"
+               "  [--max-odom-rotation RAD (3.5)]\n");
 }
 }  // namespace
 
@@ -86,6 +88,8 @@ int main(int argc, char** argv) {
     else if (a == "--map-size") o.map_size = std::strtof(next(), nullptr);
     else if (a == "--min-translation") o.min_translation = std::strtof(next(), nullptr);
     else if (a == "--min-rotation") o.min_rotation = std::strtof(next(), nullptr);
+    else if (a == "--max-odom-translation") o.max_odom_translation = std::strtof(next(), nullptr);
+    else if (a == "--max-odom-rotation") o.max_odom_rotation = std::strtof(next(), nullptr);
     else if (a == "--beam-step") o.beam_step = std::atoi(next());
     else if (a == "--range-max") o.range_max = std::strtof(next(), nullptr);
     else if (a == "--usable-range") o.usable_range = std::strtof(next(), nullptr);

@@ -52,9 +52,13 @@ struct GridSlamParams {
   /// (GMapping's linearUpdate / angularUpdate); skipped scans only accumulate odometry.
   float min_translation = 0.0f;     ///< [m]
   float min_rotation = 0.0f;        ///< [rad]
-  /// Odometry increments beyond these bounds are rejected (InvalidArgument, state unchanged).
-  float max_translation_increment = 2.0f;  ///< [m]
-  float max_rotation_increment = 1.6f;     ///< [rad]
+  /// Odometry increments beyond these bounds are rejected (InvalidArgument, state unchanged;
+  /// ScanCheck::problem = kOdometryJump). Defaults for real logs: a scan every 1-1.4 m is
+  /// common, and a robot may turn on the spot between two scans (1.885 rad seen in a log), so
+  /// the rotation bound is above pi (every normalised turn passes) and the translation bound 5 m
+  /// (it was 2 m / 1.6 rad).
+  float max_translation_increment = 5.0f;  ///< [m]
+  float max_rotation_increment = 3.5f;     ///< [rad]
 
   [[nodiscard]] Status Validate() const;
 };
