@@ -120,7 +120,7 @@ struct CoarseToFineConfig {
     return c;
   }
 
-  /// Session-1 setting (4 local maxima per level, bins and parallax floor doubled per level,
+  /// The first coarse-to-fine setting (4 local maxima per level, bins and parallax floor doubled per level,
   /// h1 = 0.7) plus one refined block: at most 368 rotations on ±10° (~1 ms), but up to ~35
   /// points below the full grid's best refined at ~2° parallax (Fig. 3, σ = 0, 50 % outliers).
   static CoarseToFineConfig Fast() {
