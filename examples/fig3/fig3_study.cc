@@ -130,6 +130,21 @@ std::uint16_t g_hist[TranslationVotes::kMaxBins];
 constexpr float kLambdas[3] = {0.5f, 1.0f, 1.5f};
 std::uint16_t g_bins[64 * 63 / 2 + kPad];
 
+/// Whether cell (a, b, c) of `grid` is a local maximum of `scores` among its 26 neighbours.
+template <class Score>
+bool IsLocalMax(const mono::RotationGrid& grid, const Score* scores, int a, int b, int c) {
+  const Score here = scores[grid.Index(a, b, c)];
+  for (int d = 0; d < 27; ++d) {
+    const int na = a + d / 9 - 1, nb = b + d / 3 % 3 - 1, nc = c + d % 3 - 1;
+    if (d == 13 || na < 0 || nb < 0 || nc < 0 || na >= grid.count[0] || nb >= grid.count[1] ||
+        nc >= grid.count[2]) {
+      continue;
+    }
+    if (scores[grid.Index(na, nb, nc)] > here) return false;
+  }
+  return true;
+}
+
 void Trial(const StudyOptions& o, const test::SyntheticSceneConfig& sc, std::uint64_t seed,
            CellStats* st) {
   Pcg32 rng(seed);
@@ -226,16 +241,7 @@ void Trial(const StudyOptions& o, const test::SyntheticSceneConfig& sc, std::uin
         const std::uint32_t i = grid.Index(a, b, c);
         if (g_scores[i] <= gs || good_cell[i]) continue;
         ++rank_all;
-        bool is_max = true;
-        for (int d = 0; d < 27 && is_max; ++d) {
-          const int na = a + d / 9 - 1, nb = b + d / 3 % 3 - 1, nc = c + d % 3 - 1;
-          if (d == 13 || na < 0 || nb < 0 || nc < 0 || na >= grid.count[0] ||
-              nb >= grid.count[1] || nc >= grid.count[2]) {
-            continue;
-          }
-          if (g_scores[grid.Index(na, nb, nc)] > g_scores[i]) is_max = false;
-        }
-        rank_max += is_max ? 1 : 0;
+        rank_max += IsLocalMax(grid, g_scores, a, b, c) ? 1 : 0;
       }
     }
   }
@@ -253,16 +259,7 @@ void Trial(const StudyOptions& o, const test::SyntheticSceneConfig& sc, std::uin
           const std::uint32_t i = grid.Index(a, b, c);
           if (sc[i] <= sc[bg_good] || good_cell[i]) continue;
           ++ra;
-          bool is_max = true;
-          for (int d = 0; d < 27 && is_max; ++d) {
-            const int na = a + d / 9 - 1, nb = b + d / 3 % 3 - 1, nc = c + d % 3 - 1;
-            if (d == 13 || na < 0 || nb < 0 || nc < 0 || na >= grid.count[0] ||
-                nb >= grid.count[1] || nc >= grid.count[2]) {
-              continue;
-            }
-            if (sc[grid.Index(na, nb, nc)] > sc[i]) is_max = false;
-          }
-          rm += is_max ? 1 : 0;
+          rm += IsLocalMax(grid, sc, a, b, c) ? 1 : 0;
         }
       }
     }

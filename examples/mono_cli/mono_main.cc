@@ -422,15 +422,7 @@ int main(int argc, char** argv) {
   mono_eval::PlotOptions po;
   po.title = "rbslam_mono: " + in.name + " " + std::to_string(cam.width()) + "x" +
              std::to_string(cam.height()) + ", " + std::to_string(o.particles) + " particles";
-  if (in.gt_camera_axes || in.gt.empty()) {  // camera axes: x right, y down, z forward
-    po.top_axes[0] = 0;
-    po.top_axes[1] = 2;
-    po.side_axes[0] = 2;
-    po.side_axes[1] = 1;
-    po.side_flip[1] = true;
-    po.top_name = "top view";
-    po.side_name = "side view";
-  }
+  if (in.gt_camera_axes || in.gt.empty()) po.UseCameraAxes();
   mono_eval::Sim3 S;  // estimate -> plot frame
   bool aligned = false;
   if (!in.gt.empty()) {

@@ -403,13 +403,7 @@ int main(int argc, char** argv) {
   mono_eval::PlotOptions po;
   po.title = "rbslam_mono_opencv: Tsukuba " + std::to_string(cam.width) + "x" +
              std::to_string(cam.height) + ", " + std::to_string(o.vo.features) + " features";
-  po.top_axes[0] = 0;  // camera axes: x right, y down, z forward
-  po.top_axes[1] = 2;
-  po.side_axes[0] = 2;
-  po.side_axes[1] = 1;
-  po.side_flip[1] = true;
-  po.top_name = "top view";
-  po.side_name = "side view";
+  po.UseCameraAxes();  // Tsukuba's world is in camera axes
   mono_eval::Sim3 S;
   bool aligned = false;
   if (!gt_raw.empty()) {

@@ -48,6 +48,18 @@ struct PlotOptions {
   double max_panel_px = 440.0;       ///< largest panel width or height [px]
   double sigma = 2.0;                ///< ellipse size k (k-sigma) [-]
   bool draw_ellipses = true;         ///< draw the covariance ellipses when given
+
+  /// The views for a world in camera axes (x right, y down, z forward): top view x–z, side
+  /// view z–(−y).
+  void UseCameraAxes() {
+    top_axes[0] = 0;
+    top_axes[1] = 2;
+    side_axes[0] = 2;
+    side_axes[1] = 1;
+    side_flip[1] = true;
+    top_name = "top view";
+    side_name = "side view";
+  }
 };
 
 struct Plot {
