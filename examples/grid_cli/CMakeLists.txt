@@ -14,3 +14,19 @@ add_executable(rbslam_grid_cli main.cc)
 set_target_properties(rbslam_grid_cli PROPERTIES OUTPUT_NAME rbslam_grid)
 target_link_libraries(rbslam_grid_cli PRIVATE rbslam_grid_runner)
 rbslam_relaxed(rbslam_grid_cli)
+
+if(RBSLAM_BUILD_TESTS)
+  # A failed write is an error (exit 3, the file named), never "wrote ..." with exit 0.
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/check_outputs)
+  add_test(NAME grid_cli_outputs_written
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_grid_cli> -DWORK=${_work}
+                   -DPREFIX=${_work}/out -DEXPECT_RC=0 "-DREGEX=wrote .*out_map.pgm"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
+  add_test(NAME grid_cli_outputs_unwritable
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rbslam_grid_cli> -DWORK=${_work}_bad
+                   -DPREFIX=/nonexistent_rbslam_dir/x -DEXPECT_RC=3
+                   "-DREGEX=cannot write /nonexistent_rbslam_dir/x.*output file\\(s\\) not written"
+                   "-DNOT_REGEX=wrote /nonexistent"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
+  set_tests_properties(grid_cli_outputs_written grid_cli_outputs_unwritable PROPERTIES TIMEOUT 60)
+endif()

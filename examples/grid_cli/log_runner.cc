@@ -19,6 +19,12 @@
 namespace rbslam::grid_cli {
 namespace {
 
+/// Counts an output file that could not be written and says so on stderr.
+void WriteFailed(RunReport* rep, const std::string& path) {
+  std::fprintf(stderr, "rbslam_grid: cannot write %s\n", path.c_str());
+  if (rep->write_failures++ == 0) rep->first_write_failure = path;
+}
+
 namespace pf = rbslam::port_file;
 
 constexpr int kMaxBeams = 720;          // Intel 180, URG-04LX 682.
@@ -380,11 +386,13 @@ void Run(const RunOptions& o, RunReport* rep) {
     pf::OccupancyImage img;
     if (pf::ExportGrid(slam.best_map(), true, 20, Span<std::int8_t>(cells.data(), cells.size()), &img).ok()) {
       const std::string base = o.out_prefix + "_map";
-      if (!pf::WriteMapPgmYaml(base.c_str(), img).ok()) std::fprintf(stderr, "cannot write %s.pgm/.yaml\n", base.c_str());
-      if (!pf::WriteMapPng((base + ".png").c_str(), img).ok()) std::fprintf(stderr, "cannot write %s.png\n", base.c_str());
+      if (!pf::WriteMapPgmYaml(base.c_str(), img).ok()) WriteFailed(rep, base + ".pgm/.yaml");
+      if (!pf::WriteMapPng((base + ".png").c_str(), img).ok()) WriteFailed(rep, base + ".png");
       pf::SvgWriter svg;
       const std::string svg_path = o.out_prefix + ".svg";
-      if (svg.Open(svg_path.c_str(), img, 1.0, o.log_path.c_str()).ok()) {
+      if (!svg.Open(svg_path.c_str(), img, 1.0, o.log_path.c_str()).ok()) {
+        WriteFailed(rep, svg_path);
+      } else {
         svg.AddPath(rep->odometry.data(), rep->odometry.size(), "#a0a0ff", 1.0, "raw odometry").IgnoreError();
         if (rep->has_reference && !rep->best_trajectory.empty()) {
           // The reference in the map frame: aligned at the first processed scan.
@@ -399,13 +407,15 @@ void Run(const RunOptions& o, RunReport* rep) {
         char caption[200];
         std::snprintf(caption, sizeof(caption), "%s, %d particles, %d scans", ProposalShortName(o.proposal), o.particles, n);
         svg.AddCaption(caption).IgnoreError();
-        svg.Close().IgnoreError();
+        if (!svg.Close().ok()) WriteFailed(rep, svg_path);
       }
+    } else {
+      WriteFailed(rep, o.out_prefix + "_map.*");
     }
     const std::string traj_path = o.out_prefix + "_trajectory.txt";
     if (!pf::WriteTrajectory(traj_path.c_str(), rep->best_trajectory.data(), rep->timestamps.data(),
                              rep->best_trajectory.size(), "best particle, laser frame, processed scans").ok()) {
-      std::fprintf(stderr, "cannot write %s\n", traj_path.c_str());
+      WriteFailed(rep, traj_path);
     }
   }
   rep->ok = true;

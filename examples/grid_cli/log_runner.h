@@ -102,6 +102,9 @@ struct RunReport {
   int edge_scan = -1;
   int first_bad_step = -1;
   unsigned first_bad_line = 0;
+  /// Output files that could not be written (0: all written) and the first of them.
+  int write_failures = 0;
+  std::string first_write_failure;
 };
 
 RunReport RunLog(const RunOptions& options);

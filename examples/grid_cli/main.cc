@@ -19,7 +19,7 @@
 // and PREFIX.svg (map, best particle path, raw odometry, the log's reference if any), prints the
 // relative-displacement error against the log's reference poses (CARMEN) and the gap between the
 // first and last pose. Exit status: 0 ok, 1 bad input or filter error ("file:line: reason"),
-// 2 bad command line.
+// 2 bad command line, 3 an output file could not be written (each is named on stderr).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -216,6 +216,11 @@ int main(int argc, char** argv) {
                 r.check_occupied_slam, r.check_occupied_reference,
                 static_cast<double>(r.check_occupied_slam) /
                     static_cast<double>(r.check_occupied_reference));
+  }
+  if (r.write_failures > 0) {
+    std::fprintf(stderr, "rbslam_grid: %d output file(s) not written (first: %s)\n",
+                 r.write_failures, r.first_write_failure.c_str());
+    return 3;
   }
   if (!o.out_prefix.empty()) {
     std::printf("wrote %s_map.pgm %s_map.yaml %s_map.png %s_trajectory.txt %s.svg\n",
