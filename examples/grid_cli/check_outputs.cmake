@@ -1,6 +1,7 @@
-# Writes a tiny CARMEN log (8 FLASER scans, 180 beams, 0.25 m apart in a 4 m x 3 m box), runs
-# EXE (rbslam_grid) with --out PREFIX and checks the exit code equals EXPECT_RC and that
-# stdout+stderr match REGEX (an unwritable PREFIX must not be reported as written).
+# Writes a tiny CARMEN log (8 FLASER scans of 180 beams, 0.25 m apart), runs EXE (rbslam_grid)
+# on it with --out PREFIX and checks, through two_view's check_cli.cmake, the exit code
+# (EXPECT_RC), a REGEX the output must match and a NOT_REGEX it must not (an unwritable PREFIX
+# must not be reported as written).
 set(log ${WORK}/tiny_box.log)
 file(MAKE_DIRECTORY ${WORK})
 set(text "")
@@ -20,23 +21,13 @@ foreach(k RANGE 0 7)
   endif()
   set(line "FLASER 180")
   foreach(b RANGE 0 179)
-    # Walls at y = +-1.5 m and x = 3 m ahead: a simple range pattern that varies with the beam.
+    # Not a real room: ranges of 1.5-2.4 m that vary with the beam and the scan (the case is
+    # about the outputs, not the map).
     math(EXPR r_mm "1500 + ((${b} * 37 + ${k} * 11) % 900)")
     set(line "${line} ${r_mm}e-3")
   endforeach()
   set(text "${text}${line} ${x} 0 0 ${x} 0 0 ${k}.0 host ${k}.0\n")
 endforeach()
 file(WRITE ${log} "${text}")
-execute_process(COMMAND ${EXE} ${log} --quiet --out ${PREFIX} RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                ERROR_VARIABLE err)
-set(all "${out}${err}")
-message("${all}")
-if(NOT rc EQUAL EXPECT_RC)
-  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}")
-endif()
-if(NOT all MATCHES "${REGEX}")
-  message(FATAL_ERROR "output does not match '${REGEX}'")
-endif()
-if(DEFINED NOT_REGEX AND all MATCHES "${NOT_REGEX}")
-  message(FATAL_ERROR "output matches '${NOT_REGEX}'")
-endif()
+set(ARGS ${log};--quiet;--out;${PREFIX})
+include(${CMAKE_CURRENT_LIST_DIR}/../two_view/check_cli.cmake)
