@@ -420,8 +420,7 @@ int main(int argc, char** argv) {
     } else {
       std::printf("ATE: not computed (%s)\n", err.c_str());
     }
-    // The key frames alone, for a like-for-like comparison with rbslam_mono (which writes
-    // key frames only).
+    // The key frames alone, as rbslam_mono also prints them.
     mono_eval::EvalResult kr;
     if (mono_eval::Evaluate(gt, est_kf, eo, &kr, &err).ok()) {
       mono_eval::PrintAteRpe(stdout, kr, "key frames");

@@ -343,7 +343,8 @@ bool MonoSlamCore::IsKeyframe(bool initialising) const {
   return !initialising && kept < k.min_tracked_fraction;
 }
 
-void MonoSlamCore::StoreKeyframe() {
+void MonoSlamCore::StoreKeyframe(double timestamp_s) {
+  keyframe_timestamp_ = timestamp_s;
   for (std::int32_t k = 0; k < frame_count_; ++k) {
     storage_.keyframe[static_cast<std::size_t>(k)] = storage_.frame[static_cast<std::size_t>(k)];
   }
@@ -398,8 +399,7 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   }
   if (phase_ == Phase::kNoReference) {
     if (telemetry_.segments > 0) ++keyframe_index_;  // the reference key frame of a later segment
-    StoreKeyframe();
-    keyframe_timestamp_ = timestamp_s;
+    StoreKeyframe(timestamp_s);
     phase_ = Phase::kInitialising;
     telemetry_.last_status = Status::Ok();
     telemetry_.failure_stage = FailureStage::kNone;
@@ -415,8 +415,7 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   if (initialising && !force_keyframe && telemetry_.matches < params_.min_matches) {
     // The reference's tracks are gone before any initialisation (e.g. the camera turned away):
     // this frame becomes the reference.
-    StoreKeyframe();
-    keyframe_timestamp_ = timestamp_s;
+    StoreKeyframe(timestamp_s);
     telemetry_.failures = 0;
     return Status::Ok();
   }
@@ -439,8 +438,7 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
   if (s.ok()) {
     telemetry_.failures = 0;
     ++telemetry_.keyframes;
-    StoreKeyframe();
-    keyframe_timestamp_ = timestamp_s;
+    StoreKeyframe(timestamp_s);
     FinishTelemetry();
     KeyframeLocalised();
   } else {
@@ -450,8 +448,7 @@ Status MonoSlamCore::ProcessLoadedFrame(double timestamp_s, const So3f* gyro,
                          telemetry_.failures >= static_cast<std::uint32_t>(params_.reinit_after_failures))) {
       // Too few tracks survive since the reference, or the camera has moved on (e.g. turned
       // out of the search region) without an initialisation: the reference moves to this frame.
-      StoreKeyframe();
-      keyframe_timestamp_ = timestamp_s;
+      StoreKeyframe(timestamp_s);
       telemetry_.failures = 0;
     }
   }

@@ -311,7 +311,7 @@ class MonoSlamCore {
   bool IsKeyframe(bool initialising) const;
   Vec2f Flow(std::int32_t m) const;
   int MatchWithKeyframe();
-  void StoreKeyframe();
+  void StoreKeyframe(double timestamp_s);  ///< the current frame becomes the key frame
   Status Initialise(double timestamp_s, Span<const mono::MotionHypothesis> external);
   Status UseExternalHypotheses(Span<const mono::MotionHypothesis> external, bool initialising);
   void KeepUsableHypotheses(bool initialising);

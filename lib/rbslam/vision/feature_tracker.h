@@ -34,7 +34,7 @@ namespace rbslam::vision {
 
 struct TrackedFeature {
   std::uint32_t id = 0;   ///< track id, stable across frames [-]
-  std::uint32_t age = 0;  ///< frames tracked since detection (0 = new this frame) [-]
+  std::uint32_t age = 0;  ///< frames tracked since detection (0 = detected in this frame) [-]
   Vec2f pixel = Vec2f::Zero();  ///< position in the current frame [px]
 };
 
@@ -45,7 +45,7 @@ struct FeatureTrackerParams {
   /// Detect (and top up to target_features) only when fewer than this many features survive
   /// tracking; 0 = target_features (detect whenever below the target). [0, target] [-]
   std::int32_t min_features = 0;
-  float replenish_radius = 10.0f;      ///< new corners this far from live tracks, >= 0 [px]
+  float replenish_radius = 10.0f;      ///< corners detected this far from live tracks, >= 0 [px]
   /// Tracks closer than this to the image edge are dropped (lost_out_of_image) and new
   /// corners are at least this far inside, [0, 1000] [px]. A window reaching out of the image
   /// sees clamped (replicated) pixels, which biases it by up to ~0.5 px: a margin of half the
@@ -60,7 +60,7 @@ struct FeatureTrackerParams {
 struct FrameStats {
   std::uint32_t frames = 0;            ///< frames processed since Reset() [-]
   std::uint32_t tracked = 0;           ///< features carried over [-]
-  std::uint32_t detected = 0;          ///< new features [-]
+  std::uint32_t detected = 0;          ///< features detected in this frame [-]
   std::uint32_t lost_out_of_image = 0;      ///< [-]
   std::uint32_t lost_small_eigenvalue = 0;  ///< [-]
   std::uint32_t lost_forward_backward = 0;  ///< [-]
@@ -125,10 +125,10 @@ class IFeatureTracker {
 
  private:
   IPyramid* current_;             ///< the last frame's pyramid
-  IPyramid* spare_;               ///< built from the new frame, then swapped
+  IPyramid* spare_;               ///< built from the incoming frame, then swapped
   LucasKanade* klt_;
   IShiTomasiDetector* detector_;
-  IVector<Corner>* corners_;      ///< new corners of one frame (capacity kMaxFeatures)
+  IVector<Corner>* corners_;      ///< corners detected in one frame (capacity kMaxFeatures)
   TrackedFeature* features_;      ///< capacity_ entries, size_ live
   Vec3f* bearings_;               ///< capacity_ unit bearings
   Vec3f* previous_bearings_;      ///< capacity_ unit bearings (num_tracked_ live)
