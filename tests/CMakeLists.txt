@@ -1,6 +1,12 @@
 # doctest suites: one executable per core module, registered with ctest.
-# rbslam_add_test_suite(<name> SOURCES <files> DEPS <targets>) builds rbslam_<name>_tests
-# from the given files plus the shared main (tests/support), and adds it to ctest.
+# rbslam_add_test_suite(<name> SOURCES <files> DEPS <targets> [SHARDS <label>=<patterns> ...])
+# builds rbslam_<name>_tests from the given files plus the shared main (tests/support), and adds
+# it to ctest. SHARDS splits the suite's slow cases into more ctest entries on hosted targets, so
+# that `ctest -j` runs them side by side (under qemu-user the statistical cases take minutes):
+# each <label>=<patterns> (doctest wildcards, comma-separated) becomes the ctest entry
+# <name>_<label> running only those cases, and <name> runs the rest. A shard that matches no case
+# fails (a renamed case must not silently stop running). Bare-metal targets get one entry: their
+# test programs take no arguments.
 find_package(doctest REQUIRED)
 
 add_library(rbslam_test_support STATIC support/test_main.cc support/alloc_guard.cc)
@@ -14,14 +20,32 @@ endif()
 rbslam_relaxed(rbslam_test_support)
 
 function(rbslam_add_test_suite name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS;SHARDS" ${ARGN})
   add_executable(rbslam_${name}_tests ${T_SOURCES})
   target_link_libraries(rbslam_${name}_tests PRIVATE rbslam_test_support ${T_DEPS})
   rbslam_relaxed(rbslam_${name}_tests)
   if(COMMAND rbslam_target_executable)   # bare-metal: link the board support
     rbslam_target_executable(rbslam_${name}_tests)
   endif()
-  add_test(NAME ${name} COMMAND rbslam_${name}_tests)
+  if(NOT T_SHARDS OR RBSLAM_BARE_METAL)
+    add_test(NAME ${name} COMMAND rbslam_${name}_tests)
+    return()
+  endif()
+  set(_all "")
+  foreach(_shard IN LISTS T_SHARDS)
+    string(FIND "${_shard}" "=" _eq)
+    if(_eq LESS 1)
+      message(FATAL_ERROR "rbslam_add_test_suite(${name}): shard '${_shard}' is not <label>=<patterns>")
+    endif()
+    string(SUBSTRING "${_shard}" 0 ${_eq} _label)
+    math(EXPR _from "${_eq} + 1")
+    string(SUBSTRING "${_shard}" ${_from} -1 _patterns)
+    add_test(NAME ${name}_${_label} COMMAND rbslam_${name}_tests "--test-case=${_patterns}")
+    set_tests_properties(${name}_${_label} PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
+    string(APPEND _all ",${_patterns}")
+  endforeach()
+  string(SUBSTRING "${_all}" 1 -1 _all)
+  add_test(NAME ${name} COMMAND rbslam_${name}_tests "--test-case-exclude=${_all}")
 endfunction()
 
 file(GLOB _suite_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
