@@ -4,7 +4,7 @@
 # Tests (ctest):
 #   c_api_example          runs it (exit code = failed checks)
 #   c_api_example_no_heap  bare metal: no heap symbol in the image (arm-none-eabi-nm)
-add_executable(rbslam_c_api_example main.c console.c)
+add_executable(rbslam_c_api_example main.c scenes.c console.c)
 target_link_libraries(rbslam_c_api_example PRIVATE rbslam::c)
 set_target_properties(rbslam_c_api_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
   C_EXTENSIONS OFF)

@@ -1,5 +1,5 @@
 /* rbslam from C: a two-view pose search on synthetic correspondences and a few steps of the grid
- * filter in a synthetic room, through the C99 interface (rbslam/c/rbslam.h).
+ * filter in a synthetic room (both from scenes.h), through the C99 interface (rbslam/c/rbslam.h).
  *
  * Everything lives in static storage sized by the header's RBSLAM_*_STORAGE_BYTES bounds: no
  * heap. On a Cortex-M board this image is linked NO_HEAP (every heap entry point is a link
@@ -10,6 +10,7 @@
 
 #include "console.h"
 #include "rbslam/c/rbslam.h"
+#include "scenes.h"
 
 static int g_failures = 0;
 
@@ -27,73 +28,32 @@ static void print_status(const char* what, rbslam_status st) {
   console_puts("\n");
 }
 
-/* Uniform in [0, 1) from a 64-bit LCG. */
-static float uniform(uint64_t* state) {
-  *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
-  return (float)(*state >> 40) / 16777216.0f;
-}
-
 /* ---- Two-view pose search ------------------------------------------------------------------ */
 
 enum { kPoints = 50, kOutliers = 10 };
 
 static RBSLAM_ALIGNED_STORAGE unsigned char g_search_storage[RBSLAM_POSE_SEARCH_P64_STORAGE_BYTES];
-static float g_uv1[2 * kPoints];
-static float g_uv2[2 * kPoints];
-
-/* R = Rz(yaw) Ry(pitch) Rx(roll), row-major. */
-static void rotation(float roll, float pitch, float yaw, float R[9]) {
-  const float cr = cosf(roll), sr = sinf(roll), cp = cosf(pitch), sp = sinf(pitch);
-  const float cy = cosf(yaw), sy = sinf(yaw);
-  R[0] = cy * cp;
-  R[1] = cy * sp * sr - sy * cr;
-  R[2] = cy * sp * cr + sy * sr;
-  R[3] = sy * cp;
-  R[4] = sy * sp * sr + cy * cr;
-  R[5] = sy * sp * cr - cy * sr;
-  R[6] = -sp;
-  R[7] = cp * sr;
-  R[8] = cp * cr;
-}
+static two_view_scene g_scene;
 
 static void pose_search_demo(void) {
   const float deg = 0.017453293f;
-  rbslam_camera cam;
+  const rbslam_camera cam = scene_camera();
   rbslam_pose_search_params params;
   rbslam_pose_search* search = NULL;
   rbslam_motion_hypothesis best[3];
   size_t found = 0;
-  float R[9], t[3] = {0.3f, 0.0f, 0.1f};
-  float tr = 0.0f, rot_err, dir_cos, tn;
+  float rot_err, dir_err;
   uint64_t rng = 2026u;
   rbslam_status st;
   int i, k;
 
   console_puts("Two-view pose search (P64 preset, coarse-to-fine)\n");
-  cam.fx = cam.fy = 300.0f;
-  cam.cx = 160.0f;
-  cam.cy = 120.0f;
-  cam.width = 320;
-  cam.height = 240;
-  cam.k1 = cam.k2 = cam.p1 = cam.p2 = cam.k3 = 0.0f;
-  rotation(1.5f * deg, -2.0f * deg, 4.0f * deg, R);
-  /* 50 points 3-8 m in front of camera 1, seen from camera 2 (X1 = R X2 + t), pixels with
-   * +-0.5 px of noise; the first 10 matches of camera 2 are random pixels (outliers). */
-  for (i = 0; i < kPoints; ++i) {
-    float X1[3], d[3], X2[3];
-    X1[2] = 3.0f + 5.0f * uniform(&rng);
-    X1[0] = (-0.45f + 0.9f * uniform(&rng)) * X1[2];
-    X1[1] = (-0.33f + 0.66f * uniform(&rng)) * X1[2];
-    for (k = 0; k < 3; ++k) d[k] = X1[k] - t[k];
-    for (k = 0; k < 3; ++k) X2[k] = R[k] * d[0] + R[3 + k] * d[1] + R[6 + k] * d[2];
-    g_uv1[2 * i] = cam.fx * X1[0] / X1[2] + cam.cx + (uniform(&rng) - 0.5f);
-    g_uv1[2 * i + 1] = cam.fy * X1[1] / X1[2] + cam.cy + (uniform(&rng) - 0.5f);
-    g_uv2[2 * i] = cam.fx * X2[0] / X2[2] + cam.cx + (uniform(&rng) - 0.5f);
-    g_uv2[2 * i + 1] = cam.fy * X2[1] / X2[2] + cam.cy + (uniform(&rng) - 0.5f);
-    if (i < kOutliers) {
-      g_uv2[2 * i] = 320.0f * uniform(&rng);
-      g_uv2[2 * i + 1] = 240.0f * uniform(&rng);
-    }
+  /* 50 points 3-8 m in front of camera 1 seen from camera 2 (scenes.h), the first 10 matches
+   * outliers; +-0.5 px of noise on every pixel. */
+  scene_two_view(kPoints, kOutliers, 2026u, &g_scene);
+  for (i = 0; i < 2 * kPoints; ++i) {
+    g_scene.uv1[i] += scene_uniform(&rng) - 0.5f;
+    g_scene.uv2[i] += scene_uniform(&rng) - 0.5f;
   }
   rbslam_pose_search_default_params(&params);
   st = rbslam_pose_search_init(g_search_storage, sizeof g_search_storage, RBSLAM_POSE_SEARCH_P64,
@@ -101,7 +61,8 @@ static void pose_search_demo(void) {
   print_status("  init", st);
   check(st == RBSLAM_OK, "pose search init");
   if (st != RBSLAM_OK) return;
-  st = rbslam_pose_search_pixels(search, &cam, NULL, g_uv1, g_uv2, kPoints, best, 3, &found);
+  st = rbslam_pose_search_pixels(search, &cam, NULL, g_scene.uv1, g_scene.uv2, kPoints, best, 3,
+                                 &found);
   print_status("  search", st);
   check(st == RBSLAM_OK && found >= 1, "search found a hypothesis");
   if (st != RBSLAM_OK || found == 0) return;
@@ -126,18 +87,15 @@ static void pose_search_demo(void) {
   console_puts(", rms ");
   console_float(best[0].rms_error_rad * 1000.0f, 3);
   console_puts(" mrad\n");
-  for (k = 0; k < 9; ++k) tr += best[0].rotation[k] * R[k];
-  rot_err = acosf(fminf(1.0f, 0.5f * (tr - 1.0f))) / deg;
-  tn = sqrtf(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-  dir_cos = (best[0].translation[0] * t[0] + best[0].translation[1] * t[1] +
-             best[0].translation[2] * t[2]) / tn;
+  rot_err = scene_rotation_error(best[0].rotation, g_scene.R) / deg;
+  dir_err = scene_angle(best[0].translation, g_scene.t) / deg;
   console_puts("        rotation error ");
   console_float(rot_err, 3);
   console_puts(" deg, direction error ");
-  console_float(acosf(fminf(1.0f, dir_cos)) / deg, 2);
+  console_float(dir_err, 2);
   console_puts(" deg\n");
   check(rot_err < 0.5f, "rotation within 0.5 deg of the truth");
-  check(dir_cos > cosf(5.0f * deg), "translation direction within 5 deg");
+  check(dir_err < 5.0f, "translation direction within 5 deg");
   check(best[0].inlier_count >= 36, "at least 36 of the 40 true matches are inliers");
 }
 
@@ -149,31 +107,6 @@ static const float kRangeMax = 8.0f;
 static RBSLAM_ALIGNED_STORAGE unsigned char g_grid_storage[RBSLAM_GRID_SMALL_STORAGE_BYTES];
 static float g_ranges[kBeams];
 static int8_t g_window[(kMapW * 4) * (kMapH * 4)];
-
-/* A 5 m x 4 m room with a box: walls as segments (ax, ay, bx, by). */
-static const float kWalls[][4] = {
-    {0.0f, 0.0f, 5.0f, 0.0f}, {5.0f, 0.0f, 5.0f, 4.0f}, {5.0f, 4.0f, 0.0f, 4.0f},
-    {0.0f, 4.0f, 0.0f, 0.0f}, {3.2f, 2.6f, 3.8f, 2.6f}, {3.8f, 2.6f, 3.8f, 3.1f},
-    {3.8f, 3.1f, 3.2f, 3.1f}, {3.2f, 3.1f, 3.2f, 2.6f}, {0.0f, 2.0f, 0.7f, 2.0f},
-};
-
-static float cast(float px, float py, float a) {
-  const float dx = cosf(a), dy = sinf(a);
-  float best = kRangeMax;
-  size_t i;
-  for (i = 0; i < sizeof kWalls / sizeof kWalls[0]; ++i) {
-    const float ex = kWalls[i][2] - kWalls[i][0], ey = kWalls[i][3] - kWalls[i][1];
-    const float den = dx * ey - dy * ex;
-    float wx, wy, s, u;
-    if (fabsf(den) < 1e-9f) continue;
-    wx = kWalls[i][0] - px;
-    wy = kWalls[i][1] - py;
-    s = (wx * ey - wy * ex) / den;
-    u = (wx * dy - wy * dx) / den;
-    if (s > 0.0f && u >= 0.0f && u <= 1.0f && s < best) best = s;
-  }
-  return best;
-}
 
 static void grid_demo(void) {
   rbslam_grid_params params;
@@ -215,9 +148,9 @@ static void grid_demo(void) {
     odo.x = 1.08f * u.x;
     odo.y = 0.0f;
     odo.theta = 1.08f * u.theta;
+    scene_room_scan(&truth, kBeams, kRangeMax, g_ranges); /* the room of scenes.h */
     for (i = 0; i < kBeams; ++i) {
-      g_ranges[i] = cast(truth.x, truth.y, truth.theta - 1.5707963f + (float)i * 0.034906585f);
-      if (g_ranges[i] < kRangeMax) g_ranges[i] += 0.02f * (uniform(&rng) - 0.5f);
+      if (g_ranges[i] < kRangeMax) g_ranges[i] += 0.02f * (scene_uniform(&rng) - 0.5f);
     }
     st = rbslam_grid_update(grid, &odo, &scan, NULL);
     if (st != RBSLAM_OK) {

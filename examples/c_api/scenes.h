@@ -1,7 +1,7 @@
-/* Synthetic data for the C-interface tests: a seeded generator, a two-view scene with known
- * motion, and a 2-D room with a ray caster. */
-#ifndef RBSLAM_TESTS_C_API_SCENES_H_
-#define RBSLAM_TESTS_C_API_SCENES_H_
+/* Synthetic data for the C example and the C-interface tests (tests/c_api): a seeded generator,
+ * a two-view scene with known motion, and a 2-D room with a ray caster. C99, no heap. */
+#ifndef RBSLAM_EXAMPLES_C_API_SCENES_H_
+#define RBSLAM_EXAMPLES_C_API_SCENES_H_
 
 #include <stdint.h>
 
@@ -42,4 +42,4 @@ void scene_room_scan(const rbslam_pose2* pose, int beams, float range_max, float
 /* Compose a (x) b: b expressed in a's frame. */
 rbslam_pose2 scene_compose(const rbslam_pose2* a, const rbslam_pose2* b);
 
-#endif /* RBSLAM_TESTS_C_API_SCENES_H_ */
+#endif /* RBSLAM_EXAMPLES_C_API_SCENES_H_ */

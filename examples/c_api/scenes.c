@@ -1,4 +1,4 @@
-/* Synthetic data for the C-interface tests (see scenes.h). */
+/* Synthetic data for the C example and the C-interface tests (see scenes.h). */
 #include "scenes.h"
 
 #include <math.h>
