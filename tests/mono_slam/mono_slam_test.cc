@@ -54,6 +54,13 @@ int Run(Slam& slam, const test::Scene& scene, Pcg32& rng, int first, int last) {
   return failed;
 }
 
+/// Run() with the allocation guard on: the filter must not touch the heap.
+template <class Slam>
+int RunNoHeap(Slam& slam, const test::Scene& scene, Pcg32& rng, int first, int last) {
+  rbslam::test::NoHeapScope guard;
+  return Run(slam, scene, rng, first, last);
+}
+
 TEST_CASE("MonoSlam: sizes of the default host and the Cortex-M configurations") {
   MESSAGE("sizeof(MonoSlam<MonoSlamConfig<>>) = " << sizeof(MonoSlam<MonoSlamConfig<>>) << " B (host default: 20 particles)");
   MESSAGE("sizeof(MonoSlam<MonoSlamConfig<8, 64, 128, 1024, 512, 4>>) = " << sizeof(MonoSlam<SmallConfig>) << " B (Cortex-M)");
@@ -71,11 +78,7 @@ TEST_CASE("MonoSlam: noise-free circle, pose error ~0 after alignment") {
   params.search.bearing_sigma_rad = 0.02f / 300.0f;
   REQUIRE(slam.Init(params, scene.camera).ok());
   Pcg32 rng(3);
-  int failed = 0;
-  {
-    rbslam::test::NoHeapScope guard;
-    failed = Run(slam, scene, rng, 0, sc.frames);
-  }
+  const int failed = RunNoHeap(slam, scene, rng, 0, sc.frames);
   CHECK(failed == 0);
   INFO("last key-frame status " << static_cast<int>(slam.telemetry().last_status.code()) << ", matches "
        << slam.telemetry().matches << ", rotations scored " << slam.telemetry().rotations_scored);
@@ -102,11 +105,7 @@ TEST_CASE("MonoSlam: noisy circle (0.5 px) stays within 5 % of the path, both pr
   params.proposal = proposal;
   REQUIRE(slam.Init(params, scene.camera).ok());
   Pcg32 rng(4);
-  int failed = 0;
-  {
-    rbslam::test::NoHeapScope guard;
-    failed = Run(slam, scene, rng, 0, sc.frames);
-  }
+  const int failed = RunNoHeap(slam, scene, rng, 0, sc.frames);
   CHECK(failed == 0);
   float rot = 0.0f;
   const float err = test::MaxAlignedError(slam, scene, slam.best_particle(), &rot);
@@ -125,11 +124,7 @@ TEST_CASE("MonoSlam: 20 % outliers per image: every key frame is processed and t
   const test::Scene scene(sc);
   REQUIRE(slam.Init(FixedParams(), scene.camera).ok());
   Pcg32 rng(3);
-  int failed = 0;
-  {
-    rbslam::test::NoHeapScope guard;
-    failed = Run(slam, scene, rng, 0, sc.frames);
-  }
+  const int failed = RunNoHeap(slam, scene, rng, 0, sc.frames);
   // Measured: 7 of the 29 key frames fail on x86-64, 11 on aarch64 (the pose search finds no
   // true hypothesis at ~35 % outlier matches and 3° parallax, see the README; the targets'
   // rounding differs); the filter keeps its state on each.
@@ -244,11 +239,7 @@ TEST_CASE("MonoSlam: a full landmark pool is survived and counted") {
   MonoSlamParams p = FixedParams(4, 2);
   REQUIRE(slam.Init(p, scene.camera).ok());
   Pcg32 rng(2);
-  int failed = 0;
-  {
-    rbslam::test::NoHeapScope guard;
-    failed = Run(slam, scene, rng, 0, sc.frames);
-  }
+  const int failed = RunNoHeap(slam, scene, rng, 0, sc.frames);
   CHECK(failed == 0);
   CHECK(slam.telemetry().pool_exhausted > 0);
   CHECK(slam.telemetry().pool_peak == 96);
@@ -313,11 +304,7 @@ TEST_CASE("MonoSlam: automatic key frames on the circle" * doctest::skip(kOnBoar
   if (const char* v = std::getenv("RBSLAM_TEST_PARALLAX")) p.keyframes.parallax_rad = static_cast<float>(std::atof(v));
   REQUIRE(slam.Init(p, scene.camera).ok());
   Pcg32 rng(5);
-  int failed = 0;
-  {
-    rbslam::test::NoHeapScope guard;
-    failed = Run(slam, scene, rng, 0, sc.frames);
-  }
+  const int failed = RunNoHeap(slam, scene, rng, 0, sc.frames);
   CHECK(failed == 0);
   const std::uint32_t kf = slam.telemetry().keyframes;
   MESSAGE("automatic: " << kf << " key frames over " << sc.frames << " frames");
@@ -432,11 +419,7 @@ TEST_CASE("MonoSlam: inverse-depth landmarks track the circle" * doctest::skip(k
   p.landmark_update = LandmarkUpdate::kInverseDepth;
   REQUIRE(slam.Init(p, scene.camera).ok());
   Pcg32 rng(4);
-  int failed = 0;
-  {
-    rbslam::test::NoHeapScope guard;
-    failed = Run(slam, scene, rng, 0, sc.frames);
-  }
+  const int failed = RunNoHeap(slam, scene, rng, 0, sc.frames);
   CHECK(failed == 0);
   float rot = 0.0f;
   const float err = test::MaxAlignedError(slam, scene, slam.best_particle(), &rot);
