@@ -88,11 +88,62 @@ TEST_CASE("FloorToCell clamps far and NaN coordinates; WorldToCell of a far poin
   int cx = 0;
   int cy = 0;
   m.grid.WorldToCell(1e30f, -1e30f, &cx, &cy);
-  CHECK(cx == kMaxCellCoordinate);
-  CHECK(cy == -kMaxCellCoordinate);
+  // The lattice coordinate clamps, then the frame's integer base renumbers it (CellFrame).
+  const CellFrame f = m.grid.geometry().Frame();
+  CHECK(cx == kMaxCellCoordinate + f.base_x);
+  CHECK(cy == -kMaxCellCoordinate + f.base_y);
   CHECK(!m.grid.Contains(cx, cy));
   m.grid.WorldToCell(kNaN, 0.0f, &cx, &cy);
   CHECK(!m.grid.Contains(cx, cy));
+}
+
+TEST_CASE("CellFrame: the lattice of a geometry, independent of its extent; far origins rejected") {
+  GridGeometry small;
+  GridGeometry big;
+  REQUIRE(GridGeometry::MakeCentered(2.5f, 2.0f, 6.4f, 6.4f, 0.05f, &small).ok());
+  REQUIRE(GridGeometry::MakeCentered(2.5f, 2.0f, 3276.8f, 3276.8f, 0.05f, &big).ok());
+  const CellFrame a = small.Frame();
+  const CellFrame b = big.Frame();
+  // Both origins lie on the lattice of 5 cm cells through the world origin: no fraction, and
+  // the bases are the cells of the world origin (-0.7 m / 5 cm = -14 cells from the corner).
+  CHECK(a.frac_x == 0.0f);
+  CHECK(a.frac_y == 0.0f);
+  CHECK(b.frac_x == 0.0f);
+  CHECK(a.base_x == 14);
+  CHECK(a.base_y == 24);
+  CHECK(b.base_x == 32768 - 50);
+  // The same world points give the same lattice floats and cells shifted by the bases' difference.
+  const float xs[] = {0.0f, 0.049999f, 0.05f, 1.2345f, -0.3f, 5.6999f};
+  for (const float x : xs) {
+    CAPTURE(x);
+    CHECK(a.U(x) == b.U(x));
+    CHECK(a.CellX(a.U(x)) - a.base_x == b.CellX(b.U(x)) - b.base_x);
+  }
+  // An origin off the lattice keeps its fraction; CellCenter and WorldToCell agree.
+  GridGeometry off = small;
+  off.origin_x = -0.725f;  // 14.5 cells
+  const CellFrame o = off.Frame();
+  CHECK(std::fabs(std::fabs(o.frac_x) - 0.5f) < 1e-4f);
+  PatchPool<4> pool;
+  std::uint16_t dir[DirectorySlotsFor(4)];
+  for (auto& id : dir) id = kNoPatch;
+  const OccupancyGrid grid(&pool, Span<std::uint16_t>(dir), &off);
+  for (int c = 0; c < 40; ++c) {
+    const Vec2f p = grid.CellCenter(c, c);
+    int cx = -1;
+    int cy = -1;
+    grid.WorldToCell(p.x(), p.y(), &cx, &cy);
+    CHECK(cx == c);
+    CHECK(cy == c);
+    CHECK(std::fabs(p.x() - (off.origin_x + (static_cast<float>(c) + 0.5f) * 0.05f)) < 1e-5f);
+  }
+  // An origin more than 2^27 cells away is refused (the base must stay far inside int).
+  GridGeometry far = small;
+  far.resolution = 1e-3f;
+  far.origin_x = 2e5f;  // 2e8 cells
+  CHECK(far.Validate(kMaxGeometryPatches) == Status::OutOfRange());
+  far.origin_x = 1e5f;  // 1e8 cells < 2^27
+  CHECK(far.Validate(kMaxGeometryPatches).ok());
 }
 
 TEST_CASE("Range parameters: usable_range 1e30 and absurd thresholds are rejected") {

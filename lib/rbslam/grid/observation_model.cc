@@ -15,16 +15,20 @@ int ThresholdQ(float log_odds) {
 /// (a particle that drifted away, a huge range) reads as unknown instead of overflowing int.
 inline int FloorToInt(float x) { return FloorToCell(x); }
 
-/// The laser pose in cell units: rotation evaluated once per scan, translation relative to the
-/// map origin and divided by the resolution, so endpoints map to cells with a multiply-add.
+/// The laser pose in lattice cell units (CellFrame: independent of the map's extent): rotation
+/// evaluated once per scan, translation divided by the resolution, so endpoints map to cells
+/// with a multiply-add; cell indices add the frame's base to the floor.
 struct CellPose {
   float c, s, x, y, inv_res;
-  CellPose(const Se2f& p, const GridGeometry& g)
+  int base_x, base_y;
+  CellPose(const Se2f& p, const CellFrame& f)
       : c(std::cos(p.theta())),
         s(std::sin(p.theta())),
-        x((p.x() - g.origin_x) / g.resolution),
-        y((p.y() - g.origin_y) / g.resolution),
-        inv_res(1.0f / g.resolution) {}
+        x(f.U(p.x())),
+        y(f.V(p.y())),
+        inv_res(f.inv_resolution),
+        base_x(f.base_x),
+        base_y(f.base_y) {}
   void Act(const Vec2f& q, float* u, float* v) const {
     *u = (c * q.x() - s * q.y()) * inv_res + x;
     *v = (s * q.x() + c * q.y()) * inv_res + y;
@@ -40,11 +44,13 @@ float NearestHitDistanceSq(const OccupancyGrid& grid, CellReader& reader, const 
   float eu = 0.0f;
   float ev = 0.0f;
   pose.Act(beam.hit, &eu, &ev);
-  const int ex = FloorToInt(eu);
-  const int ey = FloorToInt(ev);
+  const int lx = FloorToInt(eu);
+  const int ly = FloorToInt(ev);
   // Endpoint relative to the centre of its cell [cells].
-  const float rx = eu - (static_cast<float>(ex) + 0.5f);
-  const float ry = ev - (static_cast<float>(ey) + 0.5f);
+  const float rx = eu - (static_cast<float>(lx) + 0.5f);
+  const float ry = ev - (static_cast<float>(ly) + 0.5f);
+  const int ex = lx + pose.base_x;
+  const int ey = ly + pose.base_y;
   int ox = 0;
   int oy = 0;
   bool have_offset = !check_free;
@@ -75,8 +81,8 @@ float NearestHitDistanceSq(const OccupancyGrid& grid, CellReader& reader, const 
           float fu = 0.0f;
           float fv = 0.0f;
           pose.Act(beam.free, &fu, &fv);
-          ox = FloorToInt(fu) - ex;
-          oy = FloorToInt(fv) - ey;
+          ox = FloorToInt(fu) - lx;
+          oy = FloorToInt(fv) - ly;
           have_offset = true;
         }
         if (grid.LogOddsQ(cx + ox, cy + oy) > occupied_q) continue;
@@ -146,7 +152,7 @@ float EndpointLogLikelihood(const OccupancyGrid& grid, const Se2f& world_T_laser
   // exp(-d^2 / 2 sigma^2) with d in cells: d_m^2 = d_cells^2 * res^2.
   const float inv_two_sigma_sq = res * res / (2.0f * params.sigma_hit * params.sigma_hit);
   float sum = 0.0f;
-  const CellPose pose(world_T_laser, grid.geometry());
+  const CellPose pose(world_T_laser, grid.geometry().Frame());
   CellReader reader(grid);
   for (std::size_t i = 0; i < beams.size(); i += static_cast<std::size_t>(stride)) {
     const float d2 =
@@ -168,7 +174,7 @@ float EndpointScore(const OccupancyGrid& grid, const Se2f& world_T_laser,
   const bool check_free = params.free_offset_cells > 0.0f;
   // exp(-d^2 / 2 sigma^2) with d in cells: d_m^2 = d_cells^2 * res^2.
   const float inv_two_sigma_sq = res * res / (2.0f * params.sigma_hit * params.sigma_hit);
-  const CellPose pose(world_T_laser, grid.geometry());
+  const CellPose pose(world_T_laser, grid.geometry().Frame());
   CellReader reader(grid);
   float score = 0.0f;
   for (std::size_t i = 0; i < beams.size(); i += static_cast<std::size_t>(stride)) {

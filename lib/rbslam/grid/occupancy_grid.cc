@@ -15,8 +15,44 @@ Status GridGeometry::Validate(int max_patches) const {
     return Status::OutOfRange();
   }
   if (width > kMaxGridCells || height > kMaxGridCells) return Status::OutOfRange();
+  constexpr float kMaxBase = static_cast<float>(kMaxCellCoordinate / 2);
+  if (!(std::fabs(origin_x / resolution) <= kMaxBase) ||
+      !(std::fabs(origin_y / resolution) <= kMaxBase)) {
+    return Status::OutOfRange();  // CellFrame's base must stay far inside int
+  }
   if (patch_count() > max_patches) return Status::OutOfRange();
   return Status::Ok();
+}
+
+namespace {
+
+/// Splits origin [cells] into the nearest integer k and the rest f: *base = -k. f is snapped to 0
+/// within 1/1024 cell plus the float rounding of the origin itself (a few ulp of origin_cells:
+/// a 1636 m origin at 5 cm is -32718 +- 0.004 cells). Out-of-range or NaN origins give k = 0
+/// (Validate rejects them).
+void SplitOrigin(float origin_cells, std::int32_t* base, float* frac) {
+  constexpr float kMaxBase = static_cast<float>(kMaxCellCoordinate / 2);
+  if (!(std::fabs(origin_cells) <= kMaxBase)) {
+    *base = 0;
+    *frac = 0.0f;
+    return;
+  }
+  const int k = FloorToCell(origin_cells + 0.5f);  // |origin_cells| <= 2^27: exact range
+  float f = origin_cells - static_cast<float>(k);
+  const float tolerance = 1.0f / 1024.0f + std::fabs(origin_cells) * (1.0f / 2097152.0f);  // 2^-21
+  if (std::fabs(f) <= tolerance) f = 0.0f;
+  *base = -k;
+  *frac = f;
+}
+
+}  // namespace
+
+CellFrame GridGeometry::Frame() const {
+  CellFrame f;
+  f.inv_resolution = 1.0f / resolution;
+  SplitOrigin(origin_x * f.inv_resolution, &f.base_x, &f.frac_x);
+  SplitOrigin(origin_y * f.inv_resolution, &f.base_y, &f.frac_y);
+  return f;
 }
 
 namespace {
@@ -69,8 +105,10 @@ GridGeometry GridGeometry::Centered(float center_x, float center_y, float width_
 
 Vec2f OccupancyGrid::CellCenter(int cx, int cy) const {
   const float r = geometry_->resolution;
-  return Vec2f(geometry_->origin_x + (static_cast<float>(cx) + 0.5f) * r,
-               geometry_->origin_y + (static_cast<float>(cy) + 0.5f) * r);
+  const CellFrame f = geometry_->Frame();
+  // Lattice index cx - base (an exact integer below 2^24 for cells of a valid map).
+  return Vec2f((static_cast<float>(cx - f.base_x) + f.frac_x + 0.5f) * r,
+               (static_cast<float>(cy - f.base_y) + f.frac_y + 0.5f) * r);
 }
 
 float OccupancyGrid::Probability(int cx, int cy) const {

@@ -61,6 +61,29 @@ inline int FloorToCell(float u) {
   return static_cast<float>(i) > u ? i - 1 : i;
 }
 
+/// World-to-cell arithmetic of a geometry, anchored on the cell lattice rather than on the map's
+/// corner: with k = round(origin / resolution) and f = origin / resolution - k (0 when the origin
+/// lies on the lattice up to 1/1024 cell and its own float rounding, as for every MakeCentered
+/// map around a lattice point),
+/// a world x [m] lies in cell floor(x / resolution - f) - k. The float part depends on x and f
+/// only, never on the map's extent: the same point falls at the same place in its cell for any
+/// map size (the integer k only renumbers the cells). Made by GridGeometry::Frame().
+struct CellFrame {
+  float inv_resolution = 20.0f;  ///< [cells/m] 1 / resolution.
+  float frac_x = 0.0f;           ///< [cells] f along x, in (-0.5, 0.5].
+  float frac_y = 0.0f;           ///< [cells] f along y.
+  std::int32_t base_x = 0;       ///< [cells] -k along x: cell index of the cell at lattice 0.
+  std::int32_t base_y = 0;       ///< [cells] -k along y.
+
+  /// Continuous lattice coordinate [cells] of world x / y [m] (add base_x / base_y to the floor).
+  [[nodiscard]] float U(float x) const { return x * inv_resolution - frac_x; }
+  [[nodiscard]] float V(float y) const { return y * inv_resolution - frac_y; }
+  /// Cell index of a lattice coordinate (FloorToCell, then the integer renumbering). Far points
+  /// stay outside every map: |base| <= 2^27 (GridGeometry::Validate).
+  [[nodiscard]] int CellX(float u) const { return FloorToCell(u) + base_x; }
+  [[nodiscard]] int CellY(float v) const { return FloorToCell(v) + base_y; }
+};
+
 /// Map extent and resolution, chosen at run time (no memory: patches are allocated on write).
 struct GridGeometry {
   float resolution = 0.05f;  ///< [m] side of a cell.
@@ -75,14 +98,18 @@ struct GridGeometry {
 
   /// Ok, or InvalidArgument (non-finite/non-positive resolution, non-finite origin,
   /// width/height <= 0) or OutOfRange (resolution outside [kMinGridResolution,
-  /// kMaxGridResolution], |origin| > kMaxGridOrigin, a side over kMaxGridCells, more patches than
-  /// `max_patches`).
+  /// kMaxGridResolution], |origin| > kMaxGridOrigin or |origin / resolution| > 2^27 cells, a side
+  /// over kMaxGridCells, more patches than `max_patches`).
   [[nodiscard]] Status Validate(int max_patches) const;
 
   /// A geometry of `width_m` x `height_m` metres centred on (center_x, center_y), into *out.
   /// InvalidArgument for a non-finite or non-positive number, OutOfRange for a resolution outside
   /// [kMinGridResolution, kMaxGridResolution], a side over kMaxGridCells cells or a centre
   /// beyond kMaxGridOrigin; *out is unchanged then. Every number is checked before conversion.
+  /// The world-to-cell arithmetic (CellFrame). Defined for any geometry; exact as documented
+  /// for a valid one (an origin beyond 2^27 cells gives k = 0).
+  [[nodiscard]] CellFrame Frame() const;
+
   [[nodiscard]] static Status MakeCentered(float center_x, float center_y, float width_m,
                                            float height_m, float resolution, GridGeometry* out);
   /// MakeCentered() for callers that validate later: on bad input, a geometry with width =
@@ -121,11 +148,11 @@ class OccupancyGrid {
   /// Cell holding world point (x, y) [m] (may lie outside the map; check Contains()). Far or
   /// NaN points clamp to +-kMaxCellCoordinate (FloorToCell).
   void WorldToCell(float x, float y, int* cx, int* cy) const {
-    const float inv = 1.0f / geometry_->resolution;
-    *cx = FloorToCell((x - geometry_->origin_x) * inv);
-    *cy = FloorToCell((y - geometry_->origin_y) * inv);
+    const CellFrame f = geometry_->Frame();
+    *cx = f.CellX(f.U(x));
+    *cy = f.CellY(f.V(y));
   }
-  /// World position [m] of the centre of cell (cx, cy).
+  /// World position [m] of the centre of cell (cx, cy) (CellFrame's lattice).
   [[nodiscard]] Vec2f CellCenter(int cx, int cy) const;
 
   /// Quantised log-odds of a cell (0 = unknown or outside).
