@@ -9,7 +9,6 @@
 using namespace rbslam::port_file;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"log.dat"};
   static auto stream = std::make_unique<LogScanStream>();
   static auto scan = std::make_unique<LogScan>();
   if (size == 0) return 0;
@@ -18,8 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.format = LogFormat::kBreezy;
   o.breezy.num_beams = kBeams[data[0] & 3];
   if (o.breezy.num_beams != 682) o.breezy.detection_margin = 0;
-  const char* path = rbslam::fuzz::WriteFile("log.dat", data + 1, size - 1);
-  if (!stream->Open(path, o).ok()) return 0;
+  if (!stream->Open(rbslam::fuzz::Text(data + 1, size - 1, "fuzz.dat"), o).ok()) return 0;
   while (stream->Next(scan.get()).ok()) {
     if (!std::isfinite(scan->odometry_increment.x) || !std::isfinite(scan->odometry_pose.theta)) {
       std::abort();

@@ -8,15 +8,13 @@
 using namespace rbslam::port_file;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"log.log"};
   static auto stream = std::make_unique<LogScanStream>();
   static auto scan = std::make_unique<LogScan>();
-  const char* path = rbslam::fuzz::WriteFile("log.log", data, size);
   LogScanStream::Options o;
   o.format = LogFormat::kCarmen;
   o.carmen_odometry = (size > 0 && (data[size - 1] & 1)) ? CarmenOdometry::kOdomChain
                                                         : CarmenOdometry::kLaserOdomFields;
-  if (!stream->Open(path, o).ok()) return 0;
+  if (!stream->Open(rbslam::fuzz::Text(data, size, "fuzz.log"), o).ok()) return 0;
   while (stream->Next(scan.get()).ok()) {
     if (scan->num_beams > kMaxLogBeams) std::abort();
     for (std::uint16_t i = 0; i < scan->num_beams; ++i) {

@@ -9,18 +9,17 @@
 using namespace rbslam::port_file;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"euroc.txt"};
   static std::vector<ImuSample> samples;
   if (size == 0) return 0;
-  const char* path = rbslam::fuzz::WriteFile("euroc.txt", data + 1, size - 1);
+  const auto text = rbslam::fuzz::Text(data + 1, size - 1, "fuzz.txt");
   ReadError error;
   rbslam::Status s;
   if (data[0] & 1) {
     samples.clear();
-    s = ReadEurocImu(path, &samples, &error);
+    s = ReadEurocImu(text, &samples, &error);
   } else {
     EurocCameraInfo info;
-    s = ReadEurocSensorYaml(path, &info, &error);
+    s = ReadEurocSensorYaml(text, &info, &error);
     if (s.ok() && !(info.camera.fx() > 0.0f)) std::abort();
   }
   if (!s.ok() && error.reason[0] == '\0') std::abort();

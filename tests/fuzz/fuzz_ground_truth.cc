@@ -9,18 +9,17 @@
 using namespace rbslam::port_file;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"groundtruth.txt"};
   static std::vector<StampedPose> poses;
   static std::vector<TsukubaRawPose> raw;
   if (size == 0) return 0;
-  const char* path = rbslam::fuzz::WriteFile("groundtruth.txt", data + 1, size - 1);
+  const auto text = rbslam::fuzz::Text(data + 1, size - 1, "groundtruth.txt");
   ReadError error;
   poses.clear();
   rbslam::Status s;
   switch (data[0] % 3) {
-    case 0: s = ReadTumTrajectory(path, &poses, &error); break;
-    case 1: s = ReadEurocGroundTruth(path, &poses, &error); break;
-    default: s = ReadTsukubaGroundTruth(path, &poses, &error, 0.04, &raw); break;
+    case 0: s = ReadTumTrajectory(text, &poses, &error); break;
+    case 1: s = ReadEurocGroundTruth(text, &poses, &error); break;
+    default: s = ReadTsukubaGroundTruth(text, &poses, &error, 0.04, &raw); break;
   }
   double last = -INFINITY;
   for (const StampedPose& p : poses) {

@@ -10,18 +10,18 @@
 using rbslam::port_file::LineReader;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"lines.txt.gz"};
   static auto reader = std::make_unique<LineReader>();
   if (size == 0) return 0;
-  const char* path = nullptr;
+  static std::vector<std::uint8_t> bytes;
   if ((data[0] & 1) == 0) {
-    path = rbslam::fuzz::WriteGzip("lines.txt.gz", data + 1, size - 1);
+    rbslam::fuzz::Gzip(data + 1, size - 1, &bytes);
   } else {
-    std::vector<std::uint8_t> raw = {0x1f, 0x8b};
-    raw.insert(raw.end(), data + 1, data + size);
-    path = rbslam::fuzz::WriteFile("lines.txt.gz", raw.data(), raw.size());
+    bytes.assign({0x1f, 0x8b});
+    bytes.insert(bytes.end(), data + 1, data + size);
   }
-  if (!reader->Open(path).ok()) return 0;
+  if (!reader->Open(rbslam::fuzz::Text(bytes.data(), bytes.size(), "lines.txt.gz")).ok()) {
+    return 0;
+  }
   while (reader->Next().ok()) {
     if (reader->length() >= LineReader::kMaxLineBytes) std::abort();
     if (std::strlen(reader->line()) != reader->length()) std::abort();

@@ -1,4 +1,4 @@
-// LineReader over the input bytes as a plain file (gzip magic included: zlib decides).
+// LineReader over the input bytes as they are (gzip magic included: zlib decides).
 #include <cstring>
 #include <memory>
 
@@ -8,10 +8,8 @@
 using rbslam::port_file::LineReader;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"lines.txt"};
   static auto reader = std::make_unique<LineReader>();
-  const char* path = rbslam::fuzz::WriteFile("lines.txt", data, size);
-  if (!reader->Open(path).ok()) return 0;
+  if (!reader->Open(rbslam::fuzz::Text(data, size, "lines.txt")).ok()) return 0;
   const bool gzip = size >= 2 && data[0] == 0x1f && data[1] == 0x8b;
   std::size_t total = 0;
   while (reader->Next().ok()) {

@@ -8,9 +8,7 @@
 using namespace rbslam::port_file;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static rbslam::fuzz::TempFileCleanup cleanup{"matches.txt"};
   static std::vector<PixelMatch> matches;
-  const char* path = rbslam::fuzz::WriteFile("matches.txt", data, size);
   MatchesReaderOptions o;
   if (size > 0 && (data[size - 1] & 1)) {
     o.x_min = -10.0f;
@@ -20,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.min_matches = 1;
   }
   ReadError error;
-  const rbslam::Status s = ReadMatches(path, o, &matches, &error);
+  const rbslam::Status s = ReadMatches(rbslam::fuzz::Text(data, size, "matches.txt"), o, &matches, &error);
   if (matches.size() > o.max_matches) std::abort();
   for (const PixelMatch& m : matches) {
     if (!(m.x1 >= o.x_min && m.x1 <= o.x_max && m.x2 >= o.x_min && m.x2 <= o.x_max &&

@@ -1,55 +1,36 @@
-// Helpers shared by the libFuzzer targets: the readers that only take a path get the input as a
-// temporary file (one per process, rewritten each run; /dev/shm when there is one).
+// Helpers shared by the libFuzzer targets. Every target reads its input from memory
+// (TextSource::Memory: the readers' own code, as for a file, without a file system round trip).
 #pragma once
 
-#include <unistd.h>
 #include <zlib.h>
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
-#include <string>
+#include <vector>
+
+#include "rbslam/port_file/text_source.h"
 
 namespace rbslam::fuzz {
 
-/// A per-process path for `name` (kept for the life of the process).
-inline const std::string& TempPath(const char* name) {
-  static std::string path;
-  if (path.empty()) {
-    const char* dir = ::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : std::getenv("TMPDIR");
-    path = std::string(dir && *dir ? dir : "/tmp") + "/rbslam_fuzz_" +
-           std::to_string(static_cast<long>(::getpid())) + "_" + name;
-  }
-  return path;
+/// The input as a text source called `name` (the name picks formats by extension, e.g. ".dat").
+inline port_file::TextSource Text(const std::uint8_t* data, std::size_t size, const char* name) {
+  return port_file::TextSource::Memory(data, size, name);
 }
 
-/// Writes the bytes as they are; aborts if the file cannot be written (a broken harness).
-inline const char* WriteFile(const char* name, const std::uint8_t* data, std::size_t size) {
-  const std::string& path = TempPath(name);
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) std::abort();
-  if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
-  std::fclose(f);
-  return path.c_str();
+/// The bytes gzip-compressed into *out (a valid gzip stream whose content is the input); aborts
+/// if zlib fails (a broken harness, not a finding).
+inline void Gzip(const std::uint8_t* data, std::size_t size, std::vector<std::uint8_t>* out) {
+  z_stream z{};
+  if (deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) std::abort();
+  out->resize(deflateBound(&z, static_cast<uLong>(size)) + 32);
+  z.next_in = const_cast<Bytef*>(data);
+  z.avail_in = static_cast<uInt>(size);
+  z.next_out = out->data();
+  z.avail_out = static_cast<uInt>(out->size());
+  if (deflate(&z, Z_FINISH) != Z_STREAM_END) std::abort();
+  out->resize(z.total_out);
+  deflateEnd(&z);
 }
-
-/// Writes the bytes gzip-compressed (a valid gzip file whose content is the input).
-inline const char* WriteGzip(const char* name, const std::uint8_t* data, std::size_t size) {
-  const std::string& path = TempPath(name);
-  gzFile f = gzopen(path.c_str(), "wb1");
-  if (f == nullptr) std::abort();
-  if (size > 0 && gzwrite(f, data, static_cast<unsigned>(size)) != static_cast<int>(size)) {
-    std::abort();
-  }
-  gzclose(f);
-  return path.c_str();
-}
-
-/// Removes the temporary file at exit.
-struct TempFileCleanup {
-  const char* name;
-  ~TempFileCleanup() { ::unlink(TempPath(name).c_str()); }
-};
 
 }  // namespace rbslam::fuzz

@@ -6,6 +6,7 @@ find_package(JPEG REQUIRED)
 rbslam_add_test_suite(port_file SOURCES
   parse_number_test.cc
   line_reader_test.cc
+  text_source_test.cc
   matches_reader_test.cc
   carmen_reader_test.cc
   breezy_reader_test.cc

@@ -10,7 +10,7 @@ using internal::ParseResult;
 using internal::ParseResultName;
 using internal::Tokenizer;
 
-Status BreezyReader::Open(const char* path, const Options& options) {
+Status BreezyReader::Open(const TextSource& source, const Options& options) {
   options_ = options;
   count_ = 0;
   last_timestamp_us_ = INT64_MIN;
@@ -19,7 +19,7 @@ Status BreezyReader::Open(const char* path, const Options& options) {
                               static_cast<unsigned>(options.expected_beams),
                               static_cast<unsigned>(kMaxBreezyBeams));
   }
-  return lines_.Open(path);
+  return lines_.Open(source);
 }
 
 Status BreezyReader::Next(BreezyRecord* out) {

@@ -36,11 +36,11 @@ bool StartsWithWord(const char* line, const char* word, const char** rest) {
     if (r_ != ParseResult::kOk) return FieldError(err, line_number, record, field, r_); \
   } while (0)
 
-Status CarmenReader::Open(const char* path, const Options& options) {
+Status CarmenReader::Open(const TextSource& source, const Options& options) {
   options_ = options;
   skipped_ = lasers_ = odoms_ = 0;
   last_time_s_ = -1.0e300;
-  return lines_.Open(path);
+  return lines_.Open(source);
 }
 
 Status CarmenReader::Next(CarmenRecord* out) {

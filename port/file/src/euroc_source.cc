@@ -56,7 +56,7 @@ std::string Scalar(const char* rest) {
 
 }  // namespace
 
-Status ReadEurocSensorYaml(const char* path, EurocCameraInfo* info, ReadError* error) {
+Status ReadEurocSensorYaml(const TextSource& source, EurocCameraInfo* info, ReadError* error) {
   ReadError local;
   if (error == nullptr) error = &local;
   YamlList intrinsics, distortion, resolution, t_bs;
@@ -64,7 +64,7 @@ Status ReadEurocSensorYaml(const char* path, EurocCameraInfo* info, ReadError* e
   std::string camera_model, distortion_model, rate;
   std::uint32_t camera_model_line = 0, distortion_model_line = 0, rate_line = 0;
   bool in_t_bs = false;
-  const Status listed = internal::ForEachDataLine(path, error, [&](const char* raw, std::uint32_t n,
+  const Status listed = internal::ForEachDataLine(source, error, [&](const char* raw, std::uint32_t n,
                                                        ReadError* e) {
     std::string line(raw);
     const std::size_t hash = line.find('#');
@@ -238,9 +238,9 @@ Status EurocSource::ReadCameraGroundTruth(std::vector<StampedPose>* world_T_came
   return Status::Ok();
 }
 
-Status EurocImuReader::Open(const char* path) {
+Status EurocImuReader::Open(const TextSource& source) {
   last_ns_ = INT64_MIN;
-  return lines_.Open(path);
+  return lines_.Open(source);
 }
 
 Status EurocImuReader::Next(ImuSample* out) {
@@ -281,9 +281,9 @@ Status EurocImuReader::Next(ImuSample* out) {
   }
 }
 
-Status ReadEurocImu(const char* path, std::vector<ImuSample>* samples, ReadError* error) {
+Status ReadEurocImu(const TextSource& source, std::vector<ImuSample>* samples, ReadError* error) {
   auto reader = std::make_unique<EurocImuReader>();
-  Status st = reader->Open(path);
+  Status st = reader->Open(source);
   if (!st.ok()) {
     if (error != nullptr) *error = reader->error();
     return st;

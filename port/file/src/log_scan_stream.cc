@@ -4,12 +4,13 @@
 
 namespace rbslam::port_file {
 
-Status LogScanStream::Open(const char* path, const Options& options) {
+Status LogScanStream::Open(const TextSource& source, const Options& options) {
   options_ = options;
   format_ = options.format;
   if (format_ == LogFormat::kAuto) {
-    const std::size_t n = std::strlen(path);
-    format_ = (n >= 4 && std::strcmp(path + n - 4, ".dat") == 0) ? LogFormat::kBreezy
+    const char* name = source.name();
+    const std::size_t n = std::strlen(name);
+    format_ = (n >= 4 && std::strcmp(name + n - 4, ".dat") == 0) ? LogFormat::kBreezy
                                                                  : LogFormat::kCarmen;
   }
   scans_ = 0;
@@ -19,13 +20,13 @@ Status LogScanStream::Open(const char* path, const Options& options) {
   if (format_ == LogFormat::kBreezy) {
     BreezyReader::Options o;
     o.expected_beams = options.breezy.num_beams;
-    RBSLAM_TRY(breezy_.Open(path, o));
+    RBSLAM_TRY(breezy_.Open(source, o));
     const char* why = "";
     const Status geometry = ValidateBreezyGeometry(options.breezy, &why);
     if (!geometry.ok()) return breezy_.error().Set(geometry, 0, "BreezySLAM geometry: %s", why);
     return Status::Ok();
   }
-  return carmen_.Open(path);
+  return carmen_.Open(source);
 }
 
 const ReadError& LogScanStream::error() const {

@@ -38,11 +38,11 @@ Status ParseValue(const char* begin, std::size_t len, int k, float lo, float hi,
 
 }  // namespace
 
-Status ReadMatches(const char* path, const MatchesReaderOptions& options,
+Status ReadMatches(const TextSource& source, const MatchesReaderOptions& options,
                    std::vector<PixelMatch>* out, ReadError* error) {
   out->clear();
   error->Clear();
-  error->file = path;
+  error->file = source.name();
   if (!FiniteOrdered(options.x_min, options.x_max) ||
       !FiniteOrdered(options.y_min, options.y_max) || options.max_matches == 0 ||
       options.min_matches > options.max_matches || options.max_matches > (1U << 24)) {
@@ -50,7 +50,7 @@ Status ReadMatches(const char* path, const MatchesReaderOptions& options,
   }
   out->reserve(options.max_matches);
   auto lines = std::make_unique<LineReader>();  // 16 KB: not on the stack
-  if (!lines->Open(path).ok()) {
+  if (!lines->Open(source).ok()) {
     *error = lines->error();
     return error->status;
   }

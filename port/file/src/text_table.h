@@ -68,13 +68,13 @@ class Fields {
 };
 
 /// Calls `fn(const char* line, std::uint32_t line_number, ReadError* error) -> Status` for every
-/// line of `path` that is not blank and does not start with '#' (after spaces); `line` keeps its
+/// line of `source` that is not blank and does not start with '#' (after spaces); `line` keeps its
 /// leading spaces. Stops at the
-/// first error. `error->file` is `path` (which must outlive the error).
+/// first error. `error->file` is `source.name()` (which must outlive the error).
 template <typename Fn>
-Status ForEachDataLine(const char* path, ReadError* error, Fn fn) {
+Status ForEachDataLine(const TextSource& source, ReadError* error, Fn fn) {
   auto reader = std::make_unique<LineReader>();  // 16 KB: not on the stack
-  Status s = reader->Open(path);
+  Status s = reader->Open(source);
   if (!s.ok()) {
     *error = reader->error();
     return s;
@@ -90,12 +90,12 @@ Status ForEachDataLine(const char* path, ReadError* error, Fn fn) {
     while (*first == ' ' || *first == '\t') ++first;
     if (*first == '\0' || *first == '#' || *first == '\r') continue;
     error->Clear();
-    error->file = path;
+    error->file = source.name();
     s = fn(reader->line(), reader->line_number(), error);  // with its indentation
     if (!s.ok()) return s;
   }
   error->Clear();
-  error->file = path;
+  error->file = source.name();
   return Status::Ok();
 }
 

@@ -43,8 +43,8 @@ Status Append(std::vector<StampedPose>* poses, const StampedPose& p, ReadError* 
   return Status::Ok();
 }
 
-Status Finish(const char* path, const std::vector<StampedPose>& poses, ReadError* error) {
-  if (poses.empty()) return error->Set(Status::NotFound(), 0, "no pose in %s", path);
+Status Finish(const TextSource& source, const std::vector<StampedPose>& poses, ReadError* error) {
+  if (poses.empty()) return error->Set(Status::NotFound(), 0, "no pose in %s", source.name());
   return Status::Ok();
 }
 
@@ -56,11 +56,12 @@ Se3d TsukubaToWorldTCamera(const TsukubaRawPose& raw) {
   return Se3d(So3<double>::FromMatrix(r_wc), raw.t_cm / 100.0);
 }
 
-Status ReadTumTrajectory(const char* path, std::vector<StampedPose>* poses, ReadError* error) {
+Status ReadTumTrajectory(const TextSource& source, std::vector<StampedPose>* poses,
+                         ReadError* error) {
   ReadError local;
   if (error == nullptr) error = &local;
   std::vector<StampedPose> out;
-  const Status listed = ForEachDataLine(path, error, [&](const char* line, std::uint32_t n, ReadError* e) {
+  const Status listed = ForEachDataLine(source, error, [&](const char* line, std::uint32_t n, ReadError* e) {
     const Fields f(line, '\0');
     if (f.size() != 8) {
       return e->Set(Status::DataLoss(), n, "%zu fields, want 8 (timestamp tx ty tz qx qy qz qw)",
@@ -77,16 +78,17 @@ Status ReadTumTrajectory(const char* path, std::vector<StampedPose>* poses, Read
     return Append(&out, p, e);
   });
   if (!listed.ok()) return listed;
-  RBSLAM_TRY(Finish(path, out, error));
+  RBSLAM_TRY(Finish(source, out, error));
   *poses = std::move(out);
   return Status::Ok();
 }
 
-Status ReadEurocGroundTruth(const char* path, std::vector<StampedPose>* poses, ReadError* error) {
+Status ReadEurocGroundTruth(const TextSource& source, std::vector<StampedPose>* poses,
+                            ReadError* error) {
   ReadError local;
   if (error == nullptr) error = &local;
   std::vector<StampedPose> out;
-  const Status listed = ForEachDataLine(path, error, [&](const char* line, std::uint32_t n, ReadError* e) {
+  const Status listed = ForEachDataLine(source, error, [&](const char* line, std::uint32_t n, ReadError* e) {
     const Fields f(line, ',');
     if (f.size() < 8) {
       return e->Set(Status::DataLoss(), n,
@@ -107,13 +109,13 @@ Status ReadEurocGroundTruth(const char* path, std::vector<StampedPose>* poses, R
     return Append(&out, p, e);
   });
   if (!listed.ok()) return listed;
-  RBSLAM_TRY(Finish(path, out, error));
+  RBSLAM_TRY(Finish(source, out, error));
   *poses = std::move(out);
   return Status::Ok();
 }
 
-Status ReadTsukubaGroundTruth(const char* path, std::vector<StampedPose>* poses, ReadError* error,
-                              double frame_period_s, std::vector<TsukubaRawPose>* raw) {
+Status ReadTsukubaGroundTruth(const TextSource& source, std::vector<StampedPose>* poses,
+                              ReadError* error, double frame_period_s, std::vector<TsukubaRawPose>* raw) {
   ReadError local;
   if (error == nullptr) error = &local;
   if (!(frame_period_s > 0.0) || !std::isfinite(frame_period_s)) {
@@ -122,7 +124,7 @@ Status ReadTsukubaGroundTruth(const char* path, std::vector<StampedPose>* poses,
   }
   std::vector<StampedPose> out;
   std::vector<TsukubaRawPose> raws;
-  const Status listed = ForEachDataLine(path, error, [&](const char* line, std::uint32_t n, ReadError* e) {
+  const Status listed = ForEachDataLine(source, error, [&](const char* line, std::uint32_t n, ReadError* e) {
     const Fields f(line, '\0');
     if (f.size() != 12) {
       return e->Set(Status::DataLoss(), n, "%zu fields, want 12 (tx ty tz r11 .. r33)",
@@ -148,7 +150,7 @@ Status ReadTsukubaGroundTruth(const char* path, std::vector<StampedPose>* poses,
     return Status::Ok();
   });
   if (!listed.ok()) return listed;
-  RBSLAM_TRY(Finish(path, out, error));
+  RBSLAM_TRY(Finish(source, out, error));
   *poses = std::move(out);
   if (raw != nullptr) *raw = std::move(raws);
   return Status::Ok();

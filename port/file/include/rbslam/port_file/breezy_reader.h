@@ -57,8 +57,9 @@ class BreezyReader {
   struct Options {
     std::uint16_t expected_beams = 682;  ///< Number of range fields per line.
   };
-  Status Open(const char* path) { return Open(path, Options{}); }
-  Status Open(const char* path, const Options& options);
+  /// A file path, or TextSource::Memory(bytes, size, name) (text_source.h).
+  Status Open(const TextSource& source) { return Open(source, Options{}); }
+  Status Open(const TextSource& source, const Options& options);
 
   /// Next scan; kNotFound at end of file; other errors fill error().
   Status Next(BreezyRecord* out);

@@ -61,8 +61,9 @@ class CarmenReader {
     bool require_monotonic_time = false;  ///< Reject a record whose logger time goes backwards.
   };
 
-  Status Open(const char* path) { return Open(path, Options{}); }
-  Status Open(const char* path, const Options& options);
+  /// A file path, or TextSource::Memory(bytes, size, name) (text_source.h).
+  Status Open(const TextSource& source) { return Open(source, Options{}); }
+  Status Open(const TextSource& source, const Options& options);
 
   /// Reads the next FLASER/ROBOTLASER1/ODOM record into *out. kNotFound at end of file; any
   /// other error leaves *out unspecified and fills error().

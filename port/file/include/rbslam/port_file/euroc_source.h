@@ -35,7 +35,7 @@ struct EurocCameraInfo {
 /// Parses a camera sensor.yaml (the subset above). DataLoss with file:line on a bad entry or a
 /// missing intrinsics / resolution / T_BS; a camera_model other than pinhole or a distortion
 /// model other than radial-tangential is DataLoss too.
-Status ReadEurocSensorYaml(const char* path, EurocCameraInfo* info, ReadError* error);
+Status ReadEurocSensorYaml(const TextSource& source, EurocCameraInfo* info, ReadError* error);
 
 class EurocSource : public ImageSequenceSource {
  public:
@@ -68,7 +68,7 @@ struct ImuSample {
 /// Streams imu0/data.csv one sample at a time (timestamps strictly increasing).
 class EurocImuReader {
  public:
-  Status Open(const char* path);
+  Status Open(const TextSource& source);
   /// Next sample; NotFound at the end; DataLoss on a bad row (error() has file:line).
   Status Next(ImuSample* out);
   [[nodiscard]] const ReadError& error() const { return lines_.error(); }
@@ -79,6 +79,6 @@ class EurocImuReader {
 };
 
 /// Reads a whole IMU file.
-Status ReadEurocImu(const char* path, std::vector<ImuSample>* samples, ReadError* error);
+Status ReadEurocImu(const TextSource& source, std::vector<ImuSample>* samples, ReadError* error);
 
 }  // namespace rbslam::port_file

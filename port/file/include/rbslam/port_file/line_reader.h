@@ -1,16 +1,20 @@
-// LineReader: reads a text file one line at a time into a fixed buffer, through zlib's gzopen,
-// so gzip-compressed and plain files are read the same way. Counts lines (1-based).
+// LineReader: reads a text one line at a time into a fixed buffer, through zlib's gz* functions,
+// so gzip-compressed and plain text are read the same way, from a file or from memory
+// (TextSource::Memory: the bytes go into an anonymous in-memory file, read as a file is). Counts
+// lines (1-based).
 // Limit: a line may hold up to kMaxLineBytes bytes including its '\n' (so kMaxLineBytes - 1
 // characters, a trailing '\r' among them); a longer line is kDataLoss "line longer than ...".
 // A NUL byte anywhere in a line is kDataLoss "NUL byte at column c" (a binary file, /dev/zero):
 // the length is what zlib read, never strlen().
-// Size: ~16 KB (the line buffer) + a few pointers; zlib allocates its own inflate state on Open.
+// Size: ~16 KB (the line buffer) + a few pointers; zlib allocates its own buffers and inflate
+// state on Open (the buffers are 128 KB for a file, no larger than needed for a memory source).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "rbslam/port_file/read_error.h"
+#include "rbslam/port_file/text_source.h"
 
 namespace rbslam::port_file {
 
@@ -23,8 +27,10 @@ class LineReader {
   LineReader(const LineReader&) = delete;
   LineReader& operator=(const LineReader&) = delete;
 
-  /// Opens `path` (gzip or plain text). On failure fills `error()` with kUnavailable.
-  Status Open(const char* path);
+  /// Opens a file path or memory bytes (gzip or plain text); error().file is source.name().
+  /// On failure fills `error()` with kUnavailable ("cannot open file", or for memory "cannot
+  /// create an in-memory file").
+  Status Open(const TextSource& source);
   void Close();
   [[nodiscard]] bool is_open() const { return file_ != nullptr; }
 

@@ -49,8 +49,9 @@ class LogScanStream {
     BreezyGeometry breezy;                ///< Robot and sensor geometry for BreezySLAM logs.
   };
 
-  Status Open(const char* path) { return Open(path, Options{}); }
-  Status Open(const char* path, const Options& options);
+  /// A file path, or TextSource::Memory(bytes, size, name) (text_source.h).
+  Status Open(const TextSource& source) { return Open(source, Options{}); }
+  Status Open(const TextSource& source, const Options& options);
   /// Next scan; kNotFound at end of file; other errors fill error().
   Status Next(LogScan* out);
 

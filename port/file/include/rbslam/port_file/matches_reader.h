@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "rbslam/port_file/read_error.h"
+#include "rbslam/port_file/text_source.h"
 
 namespace rbslam::port_file {
 
@@ -37,12 +38,12 @@ struct MatchesReaderOptions {
   float y_max = 1e6f;            ///< [px] largest accepted y1, y2.
 };
 
-/// Reads every match of `path` into *out. Ok, or an error with *error filled (error->file is
-/// `path`, not owned): kUnavailable (cannot open), kDataLoss (NUL byte, over-long line, corrupt
-/// gzip), kInvalidArgument (malformed / missing / extra / non-finite value, bad options),
+/// Reads every match of `source` (a path, or TextSource::Memory) into *out. Ok, or an error with
+/// *error filled (error->file is source.name(), not owned): kUnavailable (cannot open),
+/// kDataLoss (NUL byte, over-long line, corrupt gzip), kInvalidArgument (malformed / missing / extra / non-finite value, bad options),
 /// kOutOfRange (value outside the bounds or not representable as a float, too many matches),
 /// kFailedPrecondition (too few matches). *out holds the matches read before the error.
-Status ReadMatches(const char* path, const MatchesReaderOptions& options,
+Status ReadMatches(const TextSource& source, const MatchesReaderOptions& options,
                    std::vector<PixelMatch>* out, ReadError* error);
 
 }  // namespace rbslam::port_file

@@ -29,6 +29,7 @@
 #include "rbslam/base/status.h"
 #include "rbslam/geometry/se3.h"
 #include "rbslam/port_file/read_error.h"
+#include "rbslam/port_file/text_source.h"
 
 namespace rbslam::port_file {
 
@@ -47,13 +48,16 @@ struct TsukubaRawPose {
 /// The Tsukuba convention above: world_T_camera = (S R S, t / 100) with S = diag(1, -1, -1).
 Se3d TsukubaToWorldTCamera(const TsukubaRawPose& raw);
 
-Status ReadTumTrajectory(const char* path, std::vector<StampedPose>* poses, ReadError* error);
+/// Each reader takes a path or TextSource::Memory(bytes, size, name) (text_source.h).
+Status ReadTumTrajectory(const TextSource& source, std::vector<StampedPose>* poses,
+                         ReadError* error);
 /// world_T_body (IMU) from EuRoC's state_groundtruth_estimate0/data.csv.
-Status ReadEurocGroundTruth(const char* path, std::vector<StampedPose>* poses, ReadError* error);
+Status ReadEurocGroundTruth(const TextSource& source, std::vector<StampedPose>* poses,
+                            ReadError* error);
 /// Tsukuba ground truth converted with TsukubaToWorldTCamera; `raw` (optional) gets the lines
 /// as written (for tests of the convention).
-Status ReadTsukubaGroundTruth(const char* path, std::vector<StampedPose>* poses, ReadError* error,
-                              double frame_period_s = 1.0,
+Status ReadTsukubaGroundTruth(const TextSource& source, std::vector<StampedPose>* poses,
+                              ReadError* error, double frame_period_s = 1.0,
                               std::vector<TsukubaRawPose>* raw = nullptr);
 
 }  // namespace rbslam::port_file
