@@ -1,7 +1,12 @@
 # rbslam_mono_eval: trajectory evaluation for monocular SLAM (TUM files, timestamp association,
 # Umeyama Sim(3)/SE(3) alignment, ATE with per-axis spreads, RPE) and the 3-D SVG plotter;
-# rbslam_eval: the command-line tool. Hosted only; may use the standard library.
+# rbslam_eval: the command-line tool. Hosted only; may use the standard library. The readers go
+# through rbslam::port_file (LineReader, the checked number parser, the ground-truth readers).
 if(RBSLAM_BARE_METAL)
+  return()
+endif()
+if(NOT TARGET rbslam::port_file)
+  message(STATUS "rbslam_mono_eval skipped: needs rbslam::port_file (zlib, libpng, libjpeg)")
   return()
 endif()
 set(RBSLAM_MONO_EVAL_SOURCES
@@ -15,7 +20,7 @@ set(RBSLAM_MONO_EVAL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/report.cc)
 add_library(rbslam_mono_eval STATIC ${RBSLAM_MONO_EVAL_SOURCES})
 target_include_directories(rbslam_mono_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rbslam_mono_eval PUBLIC rbslam::base rbslam::geometry)
+target_link_libraries(rbslam_mono_eval PUBLIC rbslam::base rbslam::geometry rbslam::port_file)
 rbslam_relaxed(rbslam_mono_eval)
 
 if(NOT TARGET rbslam_cli)
@@ -24,11 +29,6 @@ if(NOT TARGET rbslam_cli)
 endif()
 add_executable(rbslam_eval src/eval_main.cc)
 target_link_libraries(rbslam_eval PRIVATE rbslam_mono_eval rbslam_cli)
-# The Tsukuba and EuRoC ground-truth formats come from port_file (absent without zlib).
-if(TARGET rbslam_port_file)
-  target_link_libraries(rbslam_eval PRIVATE rbslam::port_file)
-  target_compile_definitions(rbslam_eval PRIVATE RBSLAM_EVAL_HAVE_PORT_FILE=1)
-endif()
 rbslam_relaxed(rbslam_eval)
 
 if(RBSLAM_BUILD_TESTS)
@@ -69,23 +69,23 @@ if(RBSLAM_BUILD_TESTS)
     ${_data}/gt_circle.txt ${_data}/est_sim3.txt --gt-format kitti)
   # Real data (../shared/data): the Tsukuba ground truth against itself written as TUM.
   set(_tsukuba ${PROJECT_SOURCE_DIR}/../shared/data/tsukuba/groundtruth.txt)
-  if(TARGET rbslam_port_file AND EXISTS ${_tsukuba})
+  if(EXISTS ${_tsukuba})
     rbslam_eval_case(tsukuba_self 0 "150 poses.*associated 150.*ATE \\[m\\]: rmse 0\\.000000.*of the 3\\.[0-9]+ m path"
       ${_tsukuba} ${_tsukuba} --gt-format tsukuba --est-format tsukuba --se3)
   else()
-    message(STATUS "rbslam_eval: ctest eval_tsukuba_self skipped (no ${_tsukuba} or no port_file)")
+    message(STATUS "rbslam_eval: ctest eval_tsukuba_self skipped (no ${_tsukuba})")
   endif()
   rbslam_eval_case(delta_seconds 0 "RPE \\(delta 0\\.5 s, "
     ${_data}/gt_circle.txt ${_data}/est_sim3.txt --delta 0.5 --delta-unit s)
-  rbslam_eval_case(bad_row 3 "bad_row\\.txt:4: expected 8 numbers"
+  rbslam_eval_case(bad_row 3 "bad_row\\.txt:4: 7 fields, want 8"
     ${_data}/gt_circle.txt ${_data}/bad_row.txt)
-  rbslam_eval_case(bad_nan 3 "bad_nan\\.txt:3: value 4 is not a finite number"
+  rbslam_eval_case(bad_nan 3 "bad_nan\\.txt:3: field 4 \\('nan'\\) is not finite"
     ${_data}/bad_nan.txt ${_data}/est_sim3.txt)
-  rbslam_eval_case(bad_text 3 "bad_text\\.txt:2: not a number"
+  rbslam_eval_case(bad_text 3 "bad_text\\.txt:2: 9 fields, want 8"
     ${_data}/gt_circle.txt ${_data}/bad_text.txt)
   rbslam_eval_case(bad_quaternion 3 "bad_quaternion\\.txt:2: quaternion norm"
     ${_data}/gt_circle.txt ${_data}/bad_quaternion.txt)
-  rbslam_eval_case(bad_order 3 "bad_order\\.txt:3: timestamp .* is not after"
+  rbslam_eval_case(bad_order 3 "bad_order\\.txt:3: timestamp -0\\.003656000 before the previous 0\\.103474000"
     ${_data}/gt_circle.txt ${_data}/bad_order.txt)
   rbslam_eval_case(missing_file 3 "no_such_file\\.txt: cannot open"
     ${_data}/gt_circle.txt ${_data}/no_such_file.txt)

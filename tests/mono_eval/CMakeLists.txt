@@ -1,6 +1,6 @@
 # The evaluator lives in examples/mono_eval (configured after tests/), so its sources are
 # compiled into this suite directly. The CLI cases (ctest eval_*) are in examples/mono_eval.
-if(RBSLAM_BARE_METAL)
+if(RBSLAM_BARE_METAL OR NOT TARGET rbslam::port_file)  # the readers go through port_file
   return()
 endif()
 set(_eval ${PROJECT_SOURCE_DIR}/examples/mono_eval)
@@ -9,7 +9,7 @@ rbslam_add_test_suite(mono_eval SOURCES
   ${_eval}/src/trajectory_io.cc ${_eval}/src/landmark_io.cc ${_eval}/src/associate.cc
   ${_eval}/src/alignment.cc ${_eval}/src/metrics.cc ${_eval}/src/evaluate.cc
   ${_eval}/src/svg_plot.cc
-  DEPS rbslam::base rbslam::geometry)
+  DEPS rbslam::base rbslam::geometry rbslam::port_file)
 target_include_directories(rbslam_mono_eval_tests PRIVATE ${_eval}/include)
 target_compile_definitions(rbslam_mono_eval_tests PRIVATE
   RBSLAM_MONO_EVAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -16,9 +16,7 @@
 #include "mono_eval/evaluate.h"
 #include "mono_eval/landmark_io.h"
 #include "mono_eval/svg_plot.h"
-#if RBSLAM_EVAL_HAVE_PORT_FILE
-#include "rbslam/port_file/trajectory_reader.h"
-#endif
+#include "mono_eval/trajectory_io.h"
 
 namespace {
 
@@ -43,35 +41,6 @@ bool ParseAxes(const char* s, int out[2], bool flip[2]) {
   return *s == '\0' && out[0] != out[1];
 }
 
-enum class Format { kTum, kTsukuba, kEuroc };
-
-/// Reads a trajectory in `format`; the non-TUM formats go through port_file's readers.
-Status ReadPoses(const char* path, Format format, double period_s, std::vector<StampedPose>* poses,
-                 std::string* error) {
-  if (format == Format::kTum) return ReadTumTrajectory(path, poses, error);
-#if RBSLAM_EVAL_HAVE_PORT_FILE
-  std::vector<port_file::StampedPose> in;
-  port_file::ReadError e;
-  e.file = path;
-  const Status s = format == Format::kTsukuba
-                       ? port_file::ReadTsukubaGroundTruth(path, &in, &e, period_s)
-                       : port_file::ReadEurocGroundTruth(path, &in, &e);
-  if (!s.ok()) {
-    *error = std::string(path) + (e.line > 0 ? ":" + std::to_string(e.line) : std::string()) +
-             ": " + (e.reason[0] != '\0' ? e.reason : s.str());
-    return s;
-  }
-  poses->clear();
-  for (const port_file::StampedPose& p : in) poses->push_back({p.timestamp_s, p.world_T_camera});
-  return Status::Ok();
-#else
-  static_cast<void>(period_s);
-  static_cast<void>(poses);
-  *error = std::string(path) + ": this build has no port_file (only the TUM format)";
-  return Status::Unavailable();
-#endif
-}
-
 struct Args {
   std::string gt_path, est_path, plot_path, landmarks_path, gt_landmarks_path, errors_path;
   const char* gt = nullptr;
@@ -80,8 +49,8 @@ struct Args {
   const char* landmarks = nullptr;
   const char* gt_landmarks = nullptr;
   const char* errors = nullptr;
-  Format gt_format = Format::kTum;
-  Format est_format = Format::kTum;
+  TrajectoryFormat gt_format = TrajectoryFormat::kTum;
+  TrajectoryFormat est_format = TrajectoryFormat::kTum;
   double period_s = 1.0;
   EvalOptions options;
   int top_axes[2] = {0, 1};
@@ -125,8 +94,10 @@ void DeclareFlags(cli::Flags& f, Args* a, std::vector<std::string>* files) {
          "'x y z [c11 c12 c13 c21 .. c33]' per line, in the estimate's frame, for the plot");
   f.Text("--gt-landmarks", &a->gt_landmarks_path, "FILE", "the same, in the ground-truth frame");
   f.Text("--errors", &a->errors_path, "OUT.csv", "CSV of the per-pose errors after the alignment");
-  const std::initializer_list<std::pair<const char*, Format>> formats = {
-      {"tum", Format::kTum}, {"tsukuba", Format::kTsukuba}, {"euroc", Format::kEuroc}};
+  const std::initializer_list<std::pair<const char*, TrajectoryFormat>> formats = {
+      {"tum", TrajectoryFormat::kTum},
+      {"tsukuba", TrajectoryFormat::kTsukuba},
+      {"euroc", TrajectoryFormat::kEuroc}};
   f.Choice("--gt-format", &a->gt_format, formats,
            "tum, tsukuba (New Tsukuba groundtruth.txt, cm) or euroc (ASL state_groundtruth_estimate0)");
   f.Choice("--est-format", &a->est_format, formats, "the same for EST");
@@ -248,8 +219,8 @@ int main(int argc, char** argv) {
   if (parsed >= 0) return parsed;
   std::vector<StampedPose> gt, est;
   std::string error;
-  if (!ReadPoses(a.gt, a.gt_format, a.period_s, &gt, &error).ok() ||
-      !ReadPoses(a.est, a.est_format, a.period_s, &est, &error).ok()) {
+  if (!ReadTrajectory(a.gt, a.gt_format, &gt, &error, a.period_s).ok() ||
+      !ReadTrajectory(a.est, a.est_format, &est, &error, a.period_s).ok()) {
     std::fprintf(stderr, "rbslam_eval: %s\n", error.c_str());
     return kExitFile;
   }

@@ -1,114 +1,49 @@
 #include "mono_eval/trajectory_io.h"
 
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+
+#include "read_error_text.h"
+#include "rbslam/port_file/trajectory_reader.h"
 
 namespace rbslam::mono_eval {
-namespace {
 
-constexpr int kMaxLine = 4096;
-
-std::string Where(const char* path, int line) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), ":%d: ", line);
-  return std::string(path) + buf;
+Status ReadTrajectory(const port_file::TextSource& source, TrajectoryFormat format,
+                      std::vector<StampedPose>* poses, std::string* error,
+                      double frame_period_s) {
+  std::vector<port_file::StampedPose> in;
+  port_file::ReadError e;
+  Status s;
+  switch (format) {
+    case TrajectoryFormat::kTum: s = port_file::ReadTumTrajectory(source, &in, &e); break;
+    case TrajectoryFormat::kEuroc: s = port_file::ReadEurocGroundTruth(source, &in, &e); break;
+    case TrajectoryFormat::kTsukuba:
+      s = port_file::ReadTsukubaGroundTruth(source, &in, &e, frame_period_s);
+      break;
+  }
+  // port_file's NotFound is "no pose in the file" (the only NotFound its readers return after a
+  // clean read): an empty trajectory here.
+  if (s == Status::NotFound()) s = Status::Ok();
+  // port_file refuses decreasing timestamps; equal ones are refused here.
+  for (std::size_t i = 1; s.ok() && i < in.size(); ++i) {
+    if (!(in[i].timestamp_s > in[i - 1].timestamp_s)) {
+      e.file = source.name();
+      s = e.Set(Status::DataLoss(), in[i].line,
+                "timestamp %.9f repeats the previous row's (times must increase)",
+                in[i].timestamp_s);
+    }
+  }
+  if (!s.ok()) {
+    *error = internal::ReadErrorText(e, s);
+    return s;
+  }
+  poses->clear();
+  for (const port_file::StampedPose& p : in) poses->push_back({p.timestamp_s, p.world_T_camera});
+  return Status::Ok();
 }
 
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
-}  // namespace
-
-Status ReadTumTrajectory(const char* path, std::vector<StampedPose>* poses, std::string* error) {
-  std::FILE* f = std::fopen(path, "r");
-  if (f == nullptr) {
-    *error = std::string(path) + ": cannot open (" + std::strerror(errno) + ")";
-    return Status::Unavailable();
-  }
-  std::vector<StampedPose> out;
-  char line[kMaxLine];
-  int number = 0;
-  Status status;
-  while (std::fgets(line, sizeof(line), f) != nullptr) {
-    ++number;
-    const std::size_t len = std::strlen(line);
-    if (len + 1 == sizeof(line) && line[len - 1] != '\n' && !std::feof(f)) {
-      *error = Where(path, number) + "line of 4095 characters or more";
-      status = Status::DataLoss();
-      break;
-    }
-    const char* p = line;
-    while (*p != '\0' && IsBlank(*p)) ++p;
-    if (*p == '\0' || *p == '#') continue;
-    double v[8];
-    int count = 0;
-    bool bad_text = false;
-    while (true) {
-      while (*p != '\0' && IsBlank(*p)) ++p;
-      if (*p == '\0') break;
-      char* end = nullptr;
-      const double x = std::strtod(p, &end);
-      if (end == p || (*end != '\0' && !IsBlank(*end))) {
-        bad_text = true;
-        break;
-      }
-      if (count < 8) {
-        if (!std::isfinite(x)) {
-          char buf[64];
-          std::snprintf(buf, sizeof(buf), "value %d is not a finite number", count + 1);
-          *error = Where(path, number) + buf;
-          status = Status::InvalidArgument();
-          break;
-        }
-        v[count] = x;
-      }
-      ++count;
-      p = end;
-    }
-    if (!status.ok()) break;
-    if (bad_text || count != 8) {
-      char buf[128];
-      if (bad_text) {
-        std::snprintf(buf, sizeof(buf), "not a number after %d value(s) (expected: timestamp tx ty tz qx qy qz qw)", count);
-      } else {
-        std::snprintf(buf, sizeof(buf), "expected 8 numbers (timestamp tx ty tz qx qy qz qw), got %d", count);
-      }
-      *error = Where(path, number) + buf;
-      status = Status::InvalidArgument();
-      break;
-    }
-    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    const double norm = q.norm();
-    if (!(std::fabs(norm - 1.0) <= 1e-2)) {
-      char buf[96];
-      std::snprintf(buf, sizeof(buf), "quaternion norm %.6g is not 1", norm);
-      *error = Where(path, number) + buf;
-      status = Status::InvalidArgument();
-      break;
-    }
-    if (!out.empty() && !(v[0] > out.back().timestamp_s)) {
-      char buf[128];
-      std::snprintf(buf, sizeof(buf), "timestamp %.6f is not after the previous one (%.6f)", v[0],
-                    out.back().timestamp_s);
-      *error = Where(path, number) + buf;
-      status = Status::InvalidArgument();
-      break;
-    }
-    StampedPose pose;
-    pose.timestamp_s = v[0];
-    pose.world_T_body = Se3d(So3<double>(q), Vec3d(v[1], v[2], v[3]));
-    out.push_back(pose);
-  }
-  if (status.ok() && std::ferror(f) != 0) {
-    *error = std::string(path) + ": read error";
-    status = Status::DataLoss();
-  }
-  std::fclose(f);
-  if (!status.ok()) return status;
-  *poses = std::move(out);
-  return Status::Ok();
+Status ReadTumTrajectory(const port_file::TextSource& source, std::vector<StampedPose>* poses,
+                         std::string* error) {
+  return ReadTrajectory(source, TrajectoryFormat::kTum, poses, error);
 }
 
 Status WriteTumTrajectory(const char* path, const std::vector<StampedPose>& poses,

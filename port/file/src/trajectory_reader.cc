@@ -1,5 +1,6 @@
 #include "rbslam/port_file/trajectory_reader.h"
 
+#include <cfloat>
 #include <cmath>
 
 #include "text_table.h"
@@ -9,16 +10,18 @@ namespace {
 
 using internal::Fields;
 using internal::ForEachDataLine;
-using internal::ParseDouble;
 using internal::ParseInt64;
 
-/// Parses fields [first, first + n) as doubles; DataLoss naming the field otherwise.
+/// Parses fields [first, first + n) as doubles; DataLoss naming the field and why otherwise
+/// ("is not a number", "is not finite", "is out of range" for a double: beyond 1.8e308 or a
+/// denormal).
 Status Numbers(const Fields& f, std::size_t first, std::size_t n, double* out,
                std::uint32_t line, ReadError* error) {
   for (std::size_t i = 0; i < n; ++i) {
-    if (!ParseDouble(f[first + i], &out[i])) {
-      return error->Set(Status::DataLoss(), line, "field %zu ('%.24s') is not a finite number",
-                        first + i + 1, f[first + i]);
+    const NumberError r = port_file::ParseDouble(f[first + i], -DBL_MAX, DBL_MAX, &out[i]);
+    if (r != NumberError::kOk) {
+      return error->Set(Status::DataLoss(), line, "field %zu ('%.24s') %s", first + i + 1,
+                        f[first + i], NumberErrorName(r));
     }
   }
   return Status::Ok();
@@ -36,7 +39,7 @@ Status QuaternionRotation(double w, double x, double y, double z, std::uint32_t 
 
 Status Append(std::vector<StampedPose>* poses, const StampedPose& p, ReadError* error) {
   if (!poses->empty() && p.timestamp_s < poses->back().timestamp_s) {
-    return error->Set(Status::DataLoss(), p.line, "timestamp %.9g before the previous %.9g",
+    return error->Set(Status::DataLoss(), p.line, "timestamp %.9f before the previous %.9f",
                       p.timestamp_s, poses->back().timestamp_s);
   }
   poses->push_back(p);
