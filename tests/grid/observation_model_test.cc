@@ -14,6 +14,97 @@ namespace {
 using test::Build;
 using test::RoomMap;
 
+/// The endpoint score by brute force: every window cell read through OccupancyGrid::LogOddsQ
+/// (each one a directory lookup), in the lattice arithmetic of CellFrame.
+float ReferenceScore(const OccupancyGrid& grid, const Se2f& pose, Span<const BeamEndpoint> beams,
+                     const ObservationParams& obs, int w) {
+  const CellFrame f = grid.geometry().Frame();
+  const float c = std::cos(pose.theta());
+  const float s = std::sin(pose.theta());
+  const float x = f.U(pose.x());
+  const float y = f.V(pose.y());
+  const int occupied_q = static_cast<int>(std::floor(obs.occupied_threshold / kLogOddsUnit));
+  const float cap = static_cast<float>(w) + 0.5f;
+  const float res = grid.resolution();
+  const float k = res * res / (2.0f * obs.sigma_hit * obs.sigma_hit);
+  float score = 0.0f;
+  for (const BeamEndpoint& b : beams) {
+    const float eu = (c * b.hit.x() - s * b.hit.y()) * f.inv_resolution + x;
+    const float ev = (s * b.hit.x() + c * b.hit.y()) * f.inv_resolution + y;
+    const float fu = (c * b.free.x() - s * b.free.y()) * f.inv_resolution + x;
+    const float fv = (s * b.free.x() + c * b.free.y()) * f.inv_resolution + y;
+    const int lx = FloorToCell(eu);
+    const int ly = FloorToCell(ev);
+    const int ox = FloorToCell(fu) - lx;
+    const int oy = FloorToCell(fv) - ly;
+    const float rx = eu - (static_cast<float>(lx) + 0.5f);
+    const float ry = ev - (static_cast<float>(ly) + 0.5f);
+    float best = cap * cap;
+    for (int dy = -w; dy <= w; ++dy) {
+      for (int dx = -w; dx <= w; ++dx) {
+        const int cx = lx + f.base_x + dx;
+        const int cy = ly + f.base_y + dy;
+        if (grid.LogOddsQ(cx, cy) <= occupied_q) continue;
+        if (grid.LogOddsQ(cx + ox, cy + oy) > occupied_q) continue;
+        const float ex = static_cast<float>(dx) - rx;
+        const float ey = static_cast<float>(dy) - ry;
+        best = std::fmin(best, ex * ex + ey * ey);
+      }
+    }
+    if (best < cap * cap) score += std::exp(-best * k);
+  }
+  return score;
+}
+
+TEST_CASE("Observation model: windows across patch borders and the map's edge read every cell") {
+  // The room's walls cross the 32-cell patch borders; the second map puts the wall x = 0 in
+  // the map's first column, so windows reach past the edge. Windows of 1 to 4 cells, poses
+  // around the scan's: the window search (one patch in place, or the <= 2 x 2 patches copied)
+  // agrees with a cell-by-cell reference.
+  static RoomMap m;
+  static RoomMap edge;
+  edge.geometry.origin_x = -0.03f;  // wall x = 0 in column 0
+  edge.geometry.origin_y = -0.02f;
+  ObservationParams obs;
+  const Se2f truth(2.2f, 1.7f, 0.3f);
+  Build(&m, truth, obs);
+  Build(&edge, truth, obs);
+  int straddling = 0;
+  for (RoomMap* map : {&m, &edge}) {
+    const Span<const BeamEndpoint> beams = map->endpoints();
+    for (int w = 1; w <= 4; ++w) {
+      for (int k = 0; k < 12; ++k) {
+        const float d = 0.013f * static_cast<float>(k - 6);
+        const Se2f x(truth.x() + d, truth.y() - 0.7f * d, truth.theta() + 0.4f * d);
+        float got = 0.0f;
+        {
+          test::NoHeapScope guard;
+          got = EndpointScore(map->grid, x, beams, obs, 1, w);
+        }
+        const float want = ReferenceScore(map->grid, x, beams, obs, w);
+        CAPTURE(w);
+        CAPTURE(k);
+        CHECK(got == doctest::Approx(want).epsilon(1e-5));
+        CHECK(want > 0.3f * static_cast<float>(beams.size()));
+      }
+    }
+    // Beams whose 9 x 9 window straddles a patch border (the copied path is exercised).
+    const CellFrame f = map->grid.geometry().Frame();
+    for (const BeamEndpoint& b : beams) {
+      const Vec2f e = truth * b.hit;
+      const int cx = f.CellX(f.U(e.x()));
+      const int cy = f.CellY(f.V(e.y()));
+      straddling += ((cx - 4) >> kPatchShift) != ((cx + 4) >> kPatchShift) ||
+                            ((cy - 4) >> kPatchShift) != ((cy + 4) >> kPatchShift) || cx < 4 ||
+                            cy < 4
+                        ? 1
+                        : 0;
+    }
+  }
+  MESSAGE("beams with a straddling 9 x 9 window: ", straddling);
+  CHECK(straddling > 40);
+}
+
 TEST_CASE("Observation model: likelihood is highest at the true pose") {
   static RoomMap m;
   ObservationParams obs;

@@ -1,5 +1,6 @@
 #include "rbslam/grid/observation_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rbslam {
@@ -38,7 +39,7 @@ struct CellPose {
 /// Squared distance [cells^2] from the endpoint of `beam` to the nearest occupied cell centre
 /// whose cell on the sensor side (free point offset) is not occupied, within the window;
 /// cap_sq [cells^2] when there is none.
-float NearestHitDistanceSq(const OccupancyGrid& grid, CellReader& reader, const CellPose& pose,
+float NearestHitDistanceSq(const OccupancyGrid& grid, const CellPose& pose,
                            const BeamEndpoint& beam, int w, int occupied_q, bool check_free,
                            float cap_sq) {
   float eu = 0.0f;
@@ -55,26 +56,62 @@ float NearestHitDistanceSq(const OccupancyGrid& grid, CellReader& reader, const 
   int oy = 0;
   bool have_offset = !check_free;
   float best = cap_sq;
-  // Fast path: the window lies inside one patch (most beams): index its cells directly.
+  // The window's cells as rows of `stride` int8 from `base`. Fast path: the window lies inside
+  // one patch (most beams): its cells in place. Otherwise it straddles patch borders and covers
+  // at most 2 x 2 patches (2w + 1 <= 9 cells < kPatchSide): each is looked up once and the
+  // window copied into `local` (cells outside the map or in unallocated patches read 0).
   const int x0 = ex - w;
   const int y0 = ey - w;
   const int x1 = ex + w;
   const int y1 = ey + w;
-  const bool one_patch = grid.Contains(x0, y0) && grid.Contains(x1, y1) &&
-                         (x0 >> kPatchShift) == (x1 >> kPatchShift) &&
-                         (y0 >> kPatchShift) == (y1 >> kPatchShift);
-  const std::int8_t* cells = nullptr;
-  if (one_patch) {
-    cells = grid.PatchCells(x0 >> kPatchShift, y0 >> kPatchShift);
+  const int px0 = x0 >> kPatchShift;
+  const int py0 = y0 >> kPatchShift;
+  const int px1 = x1 >> kPatchShift;
+  const int py1 = y1 >> kPatchShift;
+  const std::int8_t* base = nullptr;
+  int stride = kPatchSide;
+  constexpr int kMaxSide = 9;  // 2 * 4 + 1: window_cells <= 4 (Validate)
+  std::int8_t local[kMaxSide * kMaxSide];
+  if (grid.Contains(x0, y0) && grid.Contains(x1, y1) && px0 == px1 && py0 == py1) {
+    const std::int8_t* cells = grid.PatchCells(px0, py0);
     if (cells == nullptr) return cap_sq;  // unknown patch: nothing occupied
+    base = cells + (((y0 & (kPatchSide - 1)) << kPatchShift) | (x0 & (kPatchSide - 1)));
+  } else {
+    const int side = 2 * w + 1;
+    RBSLAM_ASSERT(side <= kMaxSide);
+    for (int k = 0; k < side * side; ++k) local[k] = 0;
+    bool any = false;
+    for (int py = py0; py <= py1; ++py) {
+      for (int px = px0; px <= px1; ++px) {
+        // The part of the window in patch (px, py), clipped to the map.
+        const int first_x = px * kPatchSide;  // px may be negative: no shift
+        const int first_y = py * kPatchSide;
+        const int cx_lo = std::max(std::max(x0, first_x), 0);
+        const int cx_hi = std::min(std::min(x1, first_x + kPatchSide - 1), grid.width() - 1);
+        const int cy_lo = std::max(std::max(y0, first_y), 0);
+        const int cy_hi = std::min(std::min(y1, first_y + kPatchSide - 1), grid.height() - 1);
+        if (cx_lo > cx_hi || cy_lo > cy_hi) continue;
+        const std::int8_t* cells = grid.PatchCells(px, py);
+        if (cells == nullptr) continue;
+        any = true;
+        for (int cy = cy_lo; cy <= cy_hi; ++cy) {
+          for (int cx = cx_lo; cx <= cx_hi; ++cx) {
+            local[(cy - y0) * side + (cx - x0)] =
+                cells[((cy & (kPatchSide - 1)) << kPatchShift) | (cx & (kPatchSide - 1))];
+          }
+        }
+      }
+    }
+    if (!any) return cap_sq;
+    base = local;
+    stride = side;
   }
   for (int dy = -w; dy <= w; ++dy) {
+    const std::int8_t* row = base + (dy + w) * stride + w;
     for (int dx = -w; dx <= w; ++dx) {
+      const int q = row[dx];
       const int cx = ex + dx;
       const int cy = ey + dy;
-      const int q = one_patch
-                        ? cells[((cy & (kPatchSide - 1)) << kPatchShift) | (cx & (kPatchSide - 1))]
-                        : reader.LogOddsQ(cx, cy);
       if (q <= occupied_q) continue;
       if (check_free) {
         if (!have_offset) {  // lazily: most windows hold no occupied cell
@@ -153,10 +190,9 @@ float EndpointLogLikelihood(const OccupancyGrid& grid, const Se2f& world_T_laser
   const float inv_two_sigma_sq = res * res / (2.0f * params.sigma_hit * params.sigma_hit);
   float sum = 0.0f;
   const CellPose pose(world_T_laser, grid.geometry().Frame());
-  CellReader reader(grid);
   for (std::size_t i = 0; i < beams.size(); i += static_cast<std::size_t>(stride)) {
     const float d2 =
-        NearestHitDistanceSq(grid, reader, pose, beams[i], w, occupied_q, check_free, cap_sq);
+        NearestHitDistanceSq(grid, pose, beams[i], w, occupied_q, check_free, cap_sq);
     sum += std::log(params.z_hit * std::exp(-d2 * inv_two_sigma_sq) + params.z_floor);
   }
   return params.scale * sum;
@@ -175,11 +211,10 @@ float EndpointScore(const OccupancyGrid& grid, const Se2f& world_T_laser,
   // exp(-d^2 / 2 sigma^2) with d in cells: d_m^2 = d_cells^2 * res^2.
   const float inv_two_sigma_sq = res * res / (2.0f * params.sigma_hit * params.sigma_hit);
   const CellPose pose(world_T_laser, grid.geometry().Frame());
-  CellReader reader(grid);
   float score = 0.0f;
   for (std::size_t i = 0; i < beams.size(); i += static_cast<std::size_t>(stride)) {
     const float d2 =
-        NearestHitDistanceSq(grid, reader, pose, beams[i], w, occupied_q, check_free, cap_sq);
+        NearestHitDistanceSq(grid, pose, beams[i], w, occupied_q, check_free, cap_sq);
     if (d2 < cap_sq) score += std::exp(-d2 * inv_two_sigma_sq);
   }
   return score;
