@@ -1,8 +1,9 @@
 // Speed/memory benchmark of PoseSearch (a plain chrono loop, figures printed, never a test).
 // Usage: rbslam_bench_pose_search [trials = 20] [.su directory or -] [c2f cells] [c2f levels]
 //                                 [refine_local_maxima [full_grid_local_maxima]] (PoseSearchConfig
-//                                 defaults if absent); the last rows time the full grid with
-//                                 full_grid_local_maxima = 0 against the given one, interleaved
+//                                 defaults if absent); the last rows time each later choice
+//                                 (full_grid_local_maxima, seed_threshold_scale, HighOutliers())
+//                                 against the setting without it, interleaved
 // (c2f cells / levels override CoarseToFineConfig's defaults for the "coarse-to-fine" rows;
 // the "c2f Fast()" rows use CoarseToFineConfig::Fast()).
 #include <dirent.h>
@@ -119,18 +120,27 @@ void Run(float outliers, int mode, bool wide, int trials, Stats* st) {
   }
 }
 
-// The full grid with full_grid_local_maxima = 0 (so refine_local_maxima's count, the earlier
-// behaviour) against g_config, interleaved trial by trial on the same scenes (the order
-// alternates), so that a loaded machine slows both alike: mean CPU ms of each and the ratio.
-void InterleavedFullGridRow(float outliers, int trials) {
+// One search setting of an interleaved comparison: the full grid or coarse-to-fine search
+// with these configurations.
+struct Setting {
+  const char* label;                    // printed name
+  bool coarse_to_fine;                  // SearchCoarseToFine (true) or Search
+  rbslam::mono::PoseSearchConfig config;
+  rbslam::mono::CoarseToFineConfig c2f;  // used when coarse_to_fine
+};
+
+// Settings a (before) and b (after) on the same Fig. 3 scenes (σ 0.5 px), interleaved trial by
+// trial with the order alternating, so that a loaded machine slows both alike: mean CPU ms of
+// each, the share with the best hypothesis within 1°, and the time ratio b / a.
+void InterleavedRow(const char* what, const Setting& a, const Setting& b, float outliers,
+                    int trials) {
   rbslam::Pcg32 rng(4321u);
   rbslam::test::SyntheticSceneConfig sc;
   sc.num_points = 50;
   sc.noise_px = 0.5f;
   sc.outlier_fraction = outliers;
   const auto region = rbslam::mono::RotationSearchRegion::Identity();
-  rbslam::mono::PoseSearchConfig configs[2] = {g_config, g_config};
-  configs[0].full_grid_local_maxima = 0;
+  const Setting* settings[2] = {&a, &b};
   double ms[2] = {0.0, 0.0};
   int ok[2] = {0, 0};
   int runs = 0;
@@ -141,9 +151,13 @@ void InterleavedFullGridRow(float outliers, int trials) {
     ++runs;
     for (int j = 0; j < 2; ++j) {
       const int c = (k + j) % 2;
+      const Setting& st = *settings[c];
       const double c0 = ThreadCpuMs();
       const rbslam::Status s =
-          g_search.Search(scene.bearings1(), scene.bearings2(), region, configs[c], &out);
+          st.coarse_to_fine
+              ? g_search.SearchCoarseToFine(scene.bearings1(), scene.bearings2(), region,
+                                            st.config, st.c2f, &out)
+              : g_search.Search(scene.bearings1(), scene.bearings2(), region, st.config, &out);
       ms[c] += ThreadCpuMs() - c0;
       if (s.ok() && out.size() > 0 &&
           rbslam::test::RotationWithin(out[0].camera1_R_camera2, scene.camera1_R_camera2)) {
@@ -152,52 +166,43 @@ void InterleavedFullGridRow(float outliers, int trials) {
     }
   }
   if (runs == 0) return;
-  std::printf("full grid, %2.0f%% outliers: %d local maxima %.3f ms (best ok %.0f%%), %d: %.3f ms "
-              "(best ok %.0f%%), ratio %.3f\n",
-              100.0f * outliers, std::max<int>(configs[0].refine_local_maxima, 0), ms[0] / runs,
-              100.0 * ok[0] / runs,
-              configs[1].refine_local_maxima > 0
-                  ? std::max<int>(configs[1].refine_local_maxima, configs[1].full_grid_local_maxima)
-                  : 0,
+  std::printf("%s, %2.0f%% outliers: %s %.3f ms (best ok %.0f%%); %s %.3f ms (best ok %.0f%%), "
+              "ratio %.3f\n",
+              what, 100.0f * outliers, a.label, ms[0] / runs, 100.0 * ok[0] / runs, b.label,
               ms[1] / runs, 100.0 * ok[1] / runs, ms[1] / ms[0]);
 }
 
-// The same for the coarse-to-fine search: g_c2f (the default unless CELLS/LEVELS are given)
-// against CoarseToFineConfig::HighOutliers().
-void InterleavedCoarseToFineRow(float outliers, int trials) {
-  rbslam::Pcg32 rng(4321u);
-  rbslam::test::SyntheticSceneConfig sc;
-  sc.num_points = 50;
-  sc.noise_px = 0.5f;
-  sc.outlier_fraction = outliers;
-  const auto region = rbslam::mono::RotationSearchRegion::Identity();
-  const rbslam::mono::CoarseToFineConfig c2f[2] = {g_c2f,
-                                                   rbslam::mono::CoarseToFineConfig::HighOutliers()};
-  double ms[2] = {0.0, 0.0};
-  int ok[2] = {0, 0};
-  int runs = 0;
-  rbslam::StaticVector<MotionHypothesis, 16> out;
-  for (int k = 0; k < trials; ++k) {
-    rbslam::test::SyntheticScene scene;
-    if (!rbslam::test::MakeSyntheticScene(sc, &rng, &scene)) continue;
-    ++runs;
-    for (int j = 0; j < 2; ++j) {
-      const int c = (k + j) % 2;
-      const double c0 = ThreadCpuMs();
-      const rbslam::Status s = g_search.SearchCoarseToFine(scene.bearings1(), scene.bearings2(),
-                                                           region, g_config, c2f[c], &out);
-      ms[c] += ThreadCpuMs() - c0;
-      if (s.ok() && out.size() > 0 &&
-          rbslam::test::RotationWithin(out[0].camera1_R_camera2, scene.camera1_R_camera2)) {
-        ++ok[c];
-      }
-    }
+// The interleaved rows: each of the library's later choices against the setting without it,
+// on top of the given settings (g_config, g_c2f).
+void InterleavedRows(const float* rates, std::size_t n_rates, int trials) {
+  char maxima_label[48];
+  std::snprintf(maxima_label, sizeof(maxima_label), "%d local maxima",
+                g_config.refine_local_maxima > 0
+                    ? std::max<int>(g_config.refine_local_maxima, g_config.full_grid_local_maxima)
+                    : 0);
+  Setting full{maxima_label, false, g_config, g_c2f};
+  Setting full_24 = full;
+  full_24.label = "refine_local_maxima only";
+  full_24.config.full_grid_local_maxima = 0;
+  Setting full_near = full;
+  full_near.label = "seed_threshold_scale 4";
+  full_near.config.seed_threshold_scale = 4;
+  Setting c2f{"given c2f", true, g_config, g_c2f};
+  Setting c2f_near = c2f;
+  c2f_near.label = "seed_threshold_scale 4";
+  c2f_near.config.seed_threshold_scale = 4;
+  Setting high = c2f;
+  high.label = "HighOutliers()";
+  high.c2f = rbslam::mono::CoarseToFineConfig::HighOutliers();
+  std::printf("interleaved (Fig. 3 scene, same scenes, alternating order; seed_threshold_scale "
+              "%d, full_grid_local_maxima %d):\n",
+              g_config.seed_threshold_scale, g_config.full_grid_local_maxima);
+  for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("full grid", full_24, full, rates[r], trials);
+  for (std::size_t r = 0; r < n_rates; ++r) {
+    InterleavedRow("full grid", full, full_near, rates[r], trials);
   }
-  if (runs == 0) return;
-  std::printf("c2f, %2.0f%% outliers: %d cells, %d lattice maxima %.3f ms (best ok %.0f%%); "
-              "HighOutliers() %.3f ms (best ok %.0f%%), ratio %.3f\n",
-              100.0f * outliers, c2f[0].cells_per_level, c2f[0].lattice_maxima, ms[0] / runs,
-              100.0 * ok[0] / runs, ms[1] / runs, 100.0 * ok[1] / runs, ms[1] / ms[0]);
+  for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("c2f", c2f, c2f_near, rates[r], trials);
+  for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("c2f", c2f, high, rates[r], trials);
 }
 
 // Largest frame in the .su files of a directory (GCC -fstack-usage: "file:line:col:fn N static").
@@ -355,11 +360,7 @@ int main(int argc, char** argv) {
     }
   }
   }
-  std::printf("interleaved (Fig. 3 scene, same scenes, alternating order; "
-              "PoseSearchConfig::full_grid_local_maxima 0 against %d):\n",
-              g_config.full_grid_local_maxima);
-  for (float r : rates) InterleavedFullGridRow(r, trials);
-  for (float r : rates) InterleavedCoarseToFineRow(r, trials);
+  InterleavedRows(rates, sizeof(rates) / sizeof(rates[0]), trials);
   KernelRow();
   std::printf("sizeof(PoseSearch<64,16>) = %zu bytes\n", sizeof(PoseSearch<64, 16>));
   std::printf("sizeof(PoseSearchCore)    = %zu bytes\n", sizeof(rbslam::mono::PoseSearchCore));

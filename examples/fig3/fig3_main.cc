@@ -183,6 +183,9 @@ int ParseOptions(int argc, char** argv, Options* o) {
            U8(&o->search.refine_local_maxima, 0, 255));
   f.Custom("--full-maxima", 1, "K", "", "PoseSearchConfig::full_grid_local_maxima [0, 255]",
            U8(&o->search.full_grid_local_maxima, 0, 255));
+  f.Custom("--seed-scale", 1, "K", "",
+           "PoseSearchConfig::seed_threshold_scale [0, 255] (0: refine from the peak bin's points)",
+           U8(&o->search.seed_threshold_scale, 0, 255));
   f.Float("--h1", &o->search.h1, 1e-3f, 0.999f, "", "step-3 threshold");
   const std::pair<const char*, std::uint8_t*> c2f_ints[] = {
       {"--c2f-levels", &o->c2f.levels}, {"--c2f-cells", &o->c2f.cells_per_level},

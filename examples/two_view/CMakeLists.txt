@@ -48,6 +48,13 @@ if(RBSLAM_BUILD_TESTS)
   # The check mode itself can fail: a wrong expected yaw gives exit 5.
   rbslam_two_view_case(wrong_check 5 "NOT MET; any within tolerance: none"
     ${_data}/two_view_good.txt ${_cam} --expect-rpy 2 -3 9)
+  # Check mode also ranks every kept hypothesis and the step-3 candidates against the tolerance.
+  rbslam_two_view_case(check_ranks 0
+    "refined hypotheses \\(by cost\\) within tolerance [^\n]*: 0[^\n]*closest: rank 0.*step-3 candidates \\(by score\\) within tolerance [^\n]*: 0"
+    ${_data}/two_view_good.txt ${_cam} --expect-rpy 2 -3 5)
+  rbslam_two_view_case(wrong_check_ranks 5
+    "refined hypotheses \\(by cost\\) within tolerance [^\n]*: none; closest: rank [0-9]+, [0-9.]+ deg"
+    ${_data}/two_view_good.txt ${_cam} --expect-rpy 2 -3 9)
   rbslam_two_view_case(help 0 "at-edge .*boundary of the search region" --help)
   # Bad inputs: non-zero exit and a message naming the file and line.
   rbslam_two_view_case(bad_parse 3 "two_view_bad_parse.txt:4: x2 'abc' is not a number"

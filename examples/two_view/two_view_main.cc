@@ -6,6 +6,7 @@
 // MATCHES.txt: one match per line, "x1 y1 x2 y2" in pixels (image 1, then image 2);
 // '#' starts a comment; blank lines are ignored. At most 64 matches, at least 5. Every flag,
 // its range and default, the output's hypothesis flags and the exit codes: --help.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -96,6 +97,15 @@ void DeclareFlags(cli::Flags& f, Options& o, std::vector<std::string>* files) {
             "  at-edge       found on the boundary of the search region: the true rotation\n"
             "                may lie outside (widen --range-deg or recentre with --gyro)\n"
             "  refined       the nonlinear refinement ran and converged");
+  f.Section("check mode (--expect-rpy): the lines after the table",
+            "  '# expect rpy ...: ok|NOT MET; any within tolerance: K...' the printed hypotheses\n"
+            "      within the tolerance (every angle), by rank (0 = best); 'none' if no one is\n"
+            "  '# expect: refined hypotheses ...' the same over every hypothesis the search kept\n"
+            "      (also those beyond --max-hypotheses), and the closest one's rank and error\n"
+            "  '# expect: step-3 candidates ...' the grid rotations before refinement, by vote\n"
+            "      score (the first 16): the expected rotation reached step 3 at this rank\n"
+            "  a miss whose best is at-edge: the rotation may lie outside the region; low-parallax\n"
+            "  or degenerate: R may be right while t is not (or is not estimated)");
   f.ExitCodes({{cli::kExitOk, nullptr},
                {cli::kExitRuntime, "the search failed (its status named)"},
                {cli::kExitUsage, nullptr},
@@ -276,26 +286,60 @@ int main(int argc, char** argv) {
   }
   if (o.expect) {
     if (g_out.empty()) return cli::kExitCheckFailed;
-    auto within_tolerance = [&o](const MotionHypothesis& h) {
-      const Vec3f rpy = h.camera1_R_camera2.ToRollPitchYaw() * kRadToDeg;
-      bool within = true;
+    // Largest of the roll, pitch, yaw differences to the expected angles [deg].
+    auto error_deg = [&o](const Vec3f& rpy_deg) {
+      float worst = 0.0f;
       for (int k = 0; k < 3; ++k) {
-        float d = std::fabs(rpy(k) - o.expect_rpy_deg(k));
+        float d = std::fabs(rpy_deg(k) - o.expect_rpy_deg(k));
         if (d > 180.0f) d = 360.0f - d;
-        within = within && d <= o.expect_tol_deg;
+        worst = std::max(worst, d);
       }
-      return within;
+      return worst;
     };
-    const bool within = within_tolerance(g_out[0]);
+    auto hyp_error = [&error_deg](const MotionHypothesis& h) {
+      return error_deg(h.camera1_R_camera2.ToRollPitchYaw() * kRadToDeg);
+    };
+    const bool within = hyp_error(g_out[0]) <= o.expect_tol_deg;
     std::string any;
     for (std::size_t k = 0; k < g_out.size(); ++k) {
-      if (within_tolerance(g_out[k])) any += " " + std::to_string(k);
+      if (hyp_error(g_out[k]) <= o.expect_tol_deg) any += " " + std::to_string(k);
     }
     std::printf("# expect rpy %+.2f %+.2f %+.2f +- %.2f deg: %s; any within tolerance:%s\n",
                 static_cast<double>(o.expect_rpy_deg.x()),
                 static_cast<double>(o.expect_rpy_deg.y()),
                 static_cast<double>(o.expect_rpy_deg.z()), static_cast<double>(o.expect_tol_deg),
                 within ? "ok" : "NOT MET", any.empty() ? " none" : any.c_str());
+    // Every refined hypothesis the search kept (also those beyond --max-hypotheses) and every
+    // published step-3 candidate (grid rotations before refinement): ranks within the
+    // tolerance, and the closest of each list with its error.
+    auto ranks_line = [&o](const char* what, std::size_t count, auto&& error_of) {
+      std::string ranks;
+      std::size_t closest = 0;
+      float closest_deg = 0.0f;
+      for (std::size_t k = 0; k < count; ++k) {
+        const float e = error_of(k);
+        if (e <= o.expect_tol_deg) ranks += " " + std::to_string(k);
+        if (k == 0 || e < closest_deg) {
+          closest = k;
+          closest_deg = e;
+        }
+      }
+      if (count == 0) {
+        std::printf("# expect: %s: none listed\n", what);
+        return;
+      }
+      std::printf("# expect: %s within tolerance (rank, 0 = first, of %zu):%s; closest: rank %zu, "
+                  "%.2f deg\n",
+                  what, count, ranks.empty() ? " none" : ranks.c_str(), closest,
+                  static_cast<double>(closest_deg));
+    };
+    const auto all = g_search.hypotheses();
+    ranks_line("refined hypotheses (by cost)", all.size(),
+               [&](std::size_t k) { return hyp_error(all[k]); });
+    const auto candidates = g_search.candidates();
+    ranks_line("step-3 candidates (by score)", candidates.size(), [&](std::size_t k) {
+      return error_deg(candidates[k].roll_pitch_yaw * kRadToDeg);
+    });
     if (!within) return cli::kExitCheckFailed;
   }
   cli::Warnings warnings(kProgram);

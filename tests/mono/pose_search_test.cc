@@ -844,100 +844,148 @@ TEST_CASE("PoseSearch: refine_local_maxima keeps all-outlier input NotFound and 
 }
 
 #if !(defined(RBSLAM_BARE_METAL) && RBSLAM_BARE_METAL)
-TEST_CASE("PoseSearch: refining more local maxima lifts Fig. 3's 40 % outlier scenes") {
-  // Fig. 3's scene (depth 2-10 m, baseline 0.1-0.5 m, ~2° median parallax), 0.5 px noise,
-  // 40 % outliers: the true rotation's local maximum is often below h1
-  // (examples/fig3/README.md), so refining only those misses it; the 24 best local maxima
-  // (the default) find it more often. The first 50 trials of rbslam_fig3's cell (same seeds):
-  // measured 34 and 42 of 50.
-  test::SyntheticSceneConfig scene;
-  scene.outlier_fraction = 0.4f;
-  scene.noise_px = 0.5f;
-  static StaticVector<MotionHypothesis, 16> out;
-  int found[2] = {0, 0};
-  int not_found[2] = {0, 0};
-  for (std::uint64_t trial = 0; trial < 50; ++trial) {
-    Pcg32 rng(2007ULL * 1000003ULL + 100003ULL + 3ULL * 10007ULL + trial);  // sigma 0.5, 40 %
-    REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
-    for (int k = 0; k < 2; ++k) {
-      PoseSearchConfig config;
-      config.refine_local_maxima = k == 0 ? 0 : 24;
-      const Status s = g_search.SearchCoarseToFine(
-          g_scene.bearings1(), g_scene.bearings2(), RotationSearchRegion::Identity(10.0f, 1.0f),
-          config, CoarseToFineConfig(), &out);
-      if (!s.ok()) {
-        ++not_found[k];
-        continue;
-      }
-      found[k] += test::RotationWithin(out[0].camera1_R_camera2, g_scene.camera1_R_camera2, 1.0f)
-                      ? 1
-                      : 0;
-    }
-  }
-  MESSAGE("best within 1 deg: " << found[0] << " (refine_local_maxima 0), " << found[1]
-          << " (24) of 50; NotFound " << not_found[0] << ", " << not_found[1]);
-  CHECK(found[1] >= found[0] + 5);
-  CHECK(not_found[1] <= not_found[0]);
-  CHECK(PoseSearchConfig().refine_local_maxima == 24);
-}
+/// Two search settings (k = 0, 1) on the same trials of one rbslam_fig3 cell (Fig. 3's scene:
+/// depth 2-10 m, baseline 0.1-0.5 m, ~2° median parallax, ±10° at 1°).
+struct SettingsTally {
+  int found[2] = {0, 0};                ///< best hypothesis within 1° of the truth [trials]
+  int not_found[2] = {0, 0};            ///< searches that answered NotFound [trials]
+  std::uint32_t most_scored[2] = {0, 0};  ///< most rotations one search scored [-]
+};
 
-TEST_CASE("PoseSearch: the full grid refines full_grid_local_maxima, and 0 maxima is the paper") {
-  // Fig. 3's scene, 0.5 px noise, 50 % outliers (rbslam_fig3's seeds): the full grid's list of
-  // local maxima is long and the true rotation's cell ranks low in it (examples/fig3/README.md),
-  // so refining the 255 best (the default) finds it more often than the 24 of
-  // refine_local_maxima (full_grid_local_maxima = 0). Measured on these 20 trials: see the
-  // MESSAGE. With refine_local_maxima = 0 the full grid keeps the paper's step 3: every
-  // candidate above h1 × the best score.
+/// Runs `search(k, &out)` for k = 0 and 1 on the first `trials` scenes of rbslam_fig3's cell
+/// (σ = noise_px, outlier rate 10·(rate_index + 1) %; the tool's seeds) and counts the
+/// outcomes. Checks every call: no allocation, NotFound as the only error, at most 16
+/// candidates, hypotheses sorted by MSAC cost.
+template <typename SearchFn>
+SettingsTally CompareOnFig3Cell(float noise_px, int rate_index, int trials, SearchFn&& search) {
   test::SyntheticSceneConfig scene;
-  scene.outlier_fraction = 0.5f;
-  scene.noise_px = 0.5f;
+  scene.outlier_fraction = 0.1f * static_cast<float>(rate_index + 1);
+  scene.noise_px = noise_px;
+  const std::uint64_t sigma_index = noise_px > 0.0f ? 1 : 0;
   static StaticVector<MotionHypothesis, 16> out;
-  int found[2] = {0, 0};
-  int not_found[2] = {0, 0};
-  for (std::uint64_t trial = 0; trial < 20; ++trial) {
-    Pcg32 rng(2007ULL * 1000003ULL + 100003ULL + 4ULL * 10007ULL + trial);  // sigma 0.5, 50 %
+  SettingsTally tally;
+  for (int trial = 0; trial < trials; ++trial) {
+    Pcg32 rng(2007ULL * 1000003ULL + sigma_index * 100003ULL +
+              static_cast<std::uint64_t>(rate_index) * 10007ULL +
+              static_cast<std::uint64_t>(trial));
     REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
     for (int k = 0; k < 2; ++k) {
-      PoseSearchConfig config;
-      if (k == 0) config.full_grid_local_maxima = 0;
       Status s;
       {
         NoHeapScope guard;
-        s = g_search.Search(g_scene.bearings1(), g_scene.bearings2(),
-                            RotationSearchRegion::Identity(10.0f, 1.0f), config, &out);
+        s = search(k, &out);
       }
       CHECK(test::AllocationsWhileArmed() == 0);
       if (!s.ok()) {
         CHECK(s == Status::NotFound());
-        ++not_found[k];
+        ++tally.not_found[k];
         continue;
       }
-      CHECK(out.size() <= 16);
+      tally.most_scored[k] = std::max(tally.most_scored[k], g_search.rotations_scored());
+      CHECK(g_search.candidates().size() <= 16);
       for (std::size_t i = 1; i < out.size(); ++i) CHECK(out[i - 1].robust_cost <= out[i].robust_cost);
-      found[k] += test::RotationWithin(out[0].camera1_R_camera2, g_scene.camera1_R_camera2, 1.0f)
-                      ? 1
-                      : 0;
-    }
-    if (trial < 3) {
-      PoseSearchConfig paper;
-      paper.refine_local_maxima = 0;  // full_grid_local_maxima stays 255: ignored
-      const Status s = g_search.Search(g_scene.bearings1(), g_scene.bearings2(),
-                                       RotationSearchRegion::Identity(10.0f, 1.0f), paper, &out);
-      if (s.ok()) {
-        std::uint16_t top = 0;
-        for (const RotationCandidate& c : g_search.candidates()) top = std::max(top, c.score);
-        for (const RotationCandidate& c : g_search.candidates()) {
-          // (scores re-voted from the cell's rotation can differ by a vote from the grid's)
-          CHECK(static_cast<float>(c.score) + 1.0f > paper.h1 * static_cast<float>(top));
-        }
-      }
+      tally.found[k] +=
+          test::RotationWithin(out[0].camera1_R_camera2, g_scene.camera1_R_camera2, 1.0f) ? 1 : 0;
     }
   }
-  MESSAGE("full grid best within 1 deg: " << found[0] << " (24 maxima), " << found[1]
-          << " (255) of 20; NotFound " << not_found[0] << ", " << not_found[1]);
-  CHECK(found[1] >= found[0] + 4);
-  CHECK(not_found[1] <= not_found[0]);
+  return tally;
+}
+
+TEST_CASE("PoseSearch: refining more local maxima lifts Fig. 3's 40 % outlier scenes") {
+  // σ 0.5 px, 40 % outliers: the true rotation's local maximum is often below h1
+  // (examples/fig3/README.md), so refining only those misses it; the 24 best local maxima
+  // (the default) find it more often (see the MESSAGE).
+  const SettingsTally t = CompareOnFig3Cell(0.5f, 3, 50, [](int k, IVector<MotionHypothesis>* out) {
+    PoseSearchConfig config;
+    config.refine_local_maxima = k == 0 ? 0 : 24;
+    return g_search.SearchCoarseToFine(g_scene.bearings1(), g_scene.bearings2(),
+                                       RotationSearchRegion::Identity(10.0f, 1.0f), config,
+                                       CoarseToFineConfig(), out);
+  });
+  MESSAGE("best within 1 deg: " << t.found[0] << " (refine_local_maxima 0), " << t.found[1]
+          << " (24) of 50; NotFound " << t.not_found[0] << ", " << t.not_found[1]);
+  CHECK(t.found[1] >= t.found[0] + 5);
+  CHECK(t.not_found[1] <= t.not_found[0]);
+  CHECK(PoseSearchConfig().refine_local_maxima == 24);
+}
+
+TEST_CASE("PoseSearch: the full grid refines full_grid_local_maxima, and 0 maxima is the paper") {
+  // σ 0.5 px, 50 % outliers: the full grid's list of local maxima is long and the true
+  // rotation's cell ranks low in it (examples/fig3/README.md), so refining the 255 best (the
+  // default) finds it more often than the 24 of refine_local_maxima (full_grid_local_maxima =
+  // 0); see the MESSAGE.
+  const SettingsTally t = CompareOnFig3Cell(0.5f, 4, 20, [](int k, IVector<MotionHypothesis>* out) {
+    PoseSearchConfig config;
+    if (k == 0) config.full_grid_local_maxima = 0;
+    return g_search.Search(g_scene.bearings1(), g_scene.bearings2(),
+                           RotationSearchRegion::Identity(10.0f, 1.0f), config, out);
+  });
+  MESSAGE("full grid best within 1 deg: " << t.found[0] << " (24 maxima), " << t.found[1]
+          << " (255) of 20; NotFound " << t.not_found[0] << ", " << t.not_found[1]);
+  CHECK(t.found[1] >= t.found[0] + 4);
+  CHECK(t.not_found[1] <= t.not_found[0]);
   CHECK(PoseSearchConfig().full_grid_local_maxima == 255);
+  // With refine_local_maxima = 0 the full grid keeps the paper's step 3: every candidate above
+  // h1 × the best score (full_grid_local_maxima stays 255: ignored).
+  static StaticVector<MotionHypothesis, 16> out;
+  PoseSearchConfig paper;
+  paper.refine_local_maxima = 0;
+  int checked = 0;
+  for (std::uint64_t trial = 0; trial < 3; ++trial) {
+    Pcg32 rng(2007ULL * 1000003ULL + 100003ULL + 4ULL * 10007ULL + trial);  // σ 0.5, 50 %
+    test::SyntheticSceneConfig scene;
+    scene.outlier_fraction = 0.5f;
+    scene.noise_px = 0.5f;
+    REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
+    if (!g_search.Search(g_scene.bearings1(), g_scene.bearings2(),
+                         RotationSearchRegion::Identity(10.0f, 1.0f), paper, &out).ok()) {
+      continue;
+    }
+    ++checked;
+    std::uint16_t top = 0;
+    for (const RotationCandidate& c : g_search.candidates()) top = std::max(top, c.score);
+    for (const RotationCandidate& c : g_search.candidates()) {
+      // (scores re-voted from the cell's rotation can differ by a vote from the grid's)
+      CHECK(static_cast<float>(c.score) + 1.0f > paper.h1 * static_cast<float>(top));
+    }
+  }
+  CHECK(checked > 0);
+}
+
+TEST_CASE("PoseSearch: refining from the points near the peak's epipolar planes lifts 50 % outliers") {
+  // σ 0.5 px, 50 % outliers: the truth's peak bin holds mostly pairs with an outlier, so a
+  // refinement started from its points fails; the points within seed_threshold_scale ×
+  // outlier_threshold_rad of the cell's epipolar geometry (4; off by default) hold most inliers.
+  // Both searches, the first 30 trials of rbslam_fig3's cell (see the MESSAGE).
+  int found[2][2] = {};
+  for (int full = 0; full < 2; ++full) {
+    const SettingsTally t =
+        CompareOnFig3Cell(0.5f, 4, 30, [full](int k, IVector<MotionHypothesis>* out) {
+          PoseSearchConfig config;
+          if (k == 1) config.seed_threshold_scale = 4;
+          const RotationSearchRegion region = RotationSearchRegion::Identity(10.0f, 1.0f);
+          return full == 1 ? g_search.Search(g_scene.bearings1(), g_scene.bearings2(), region,
+                                             config, out)
+                           : g_search.SearchCoarseToFine(g_scene.bearings1(), g_scene.bearings2(),
+                                                         region, config, CoarseToFineConfig(),
+                                                         out);
+        });
+    if (full == 1) {
+      MESSAGE("full grid best within 1 deg: " << t.found[0] << " (peak bin's points), "
+              << t.found[1] << " (seed_threshold_scale 4) of 30; NotFound " << t.not_found[0]
+              << ", " << t.not_found[1]);
+    } else {
+      MESSAGE("c2f best within 1 deg: " << t.found[0] << " (peak bin's points), " << t.found[1]
+              << " (seed_threshold_scale 4) of 30; NotFound " << t.not_found[0] << ", "
+              << t.not_found[1]);
+    }
+    found[full][0] = t.found[0];
+    found[full][1] = t.found[1];
+    CHECK(t.not_found[1] <= t.not_found[0] + 1);
+  }
+  CHECK(found[0][1] >= found[0][0] + 3);
+  CHECK(found[1][1] >= found[1][0] + 2);
+  CHECK(PoseSearchConfig().seed_threshold_scale == 0);
 }
 
 TEST_CASE("PoseSearch: coarse-to-fine lattice maxima lift Fig. 3's 50 % outlier scenes") {
@@ -945,51 +993,26 @@ TEST_CASE("PoseSearch: coarse-to-fine lattice maxima lift Fig. 3's 50 % outlier 
   // scored alone and refined) against the default (24 blocks, no lattice maxima), which
   // scores more cells: on the first 30 trials of rbslam_fig3's cell (σ 0.5 px, 50 % outliers)
   // HighOutliers() finds the truth more often (see the MESSAGE).
-  test::SyntheticSceneConfig scene;
-  scene.outlier_fraction = 0.5f;
-  scene.noise_px = 0.5f;
-  static StaticVector<MotionHypothesis, 16> out;
-  int found[2] = {0, 0};
-  int not_found[2] = {0, 0};
-  std::uint32_t scored[2] = {0, 0};
-  for (std::uint64_t trial = 0; trial < 30; ++trial) {
-    Pcg32 rng(2007ULL * 1000003ULL + 100003ULL + 4ULL * 10007ULL + trial);  // sigma 0.5, 50 %
-    REQUIRE(test::MakeSyntheticScene(scene, &rng, &g_scene));
-    for (int k = 0; k < 2; ++k) {
-      const CoarseToFineConfig c2f =
-          k == 0 ? CoarseToFineConfig() : CoarseToFineConfig::HighOutliers();
-      Status s;
-      {
-        NoHeapScope guard;
-        s = g_search.SearchCoarseToFine(g_scene.bearings1(), g_scene.bearings2(),
-                                        RotationSearchRegion::Identity(10.0f, 1.0f),
-                                        PoseSearchConfig(), c2f, &out);
-      }
-      CHECK(test::AllocationsWhileArmed() == 0);
-      if (!s.ok()) {
-        CHECK(s == Status::NotFound());
-        ++not_found[k];
-        continue;
-      }
-      scored[k] = std::max(scored[k], g_search.rotations_scored());
-      CHECK(g_search.candidates().size() <= 16);
-      for (std::size_t i = 1; i < out.size(); ++i) CHECK(out[i - 1].robust_cost <= out[i].robust_cost);
-      found[k] += test::RotationWithin(out[0].camera1_R_camera2, g_scene.camera1_R_camera2, 1.0f)
-                      ? 1
-                      : 0;
-    }
-  }
-  MESSAGE("c2f best within 1 deg: " << found[0] << " (24 cells), " << found[1]
-          << " (16 cells + lattice maxima) of 30; NotFound " << not_found[0] << ", "
-          << not_found[1] << "; most rotations scored " << scored[0] << ", " << scored[1]);
-  CHECK(found[1] >= found[0] + 3);
-  CHECK(not_found[1] <= not_found[0]);
+  const SettingsTally t = CompareOnFig3Cell(0.5f, 4, 30, [](int k, IVector<MotionHypothesis>* out) {
+    const CoarseToFineConfig c2f =
+        k == 0 ? CoarseToFineConfig() : CoarseToFineConfig::HighOutliers();
+    return g_search.SearchCoarseToFine(g_scene.bearings1(), g_scene.bearings2(),
+                                       RotationSearchRegion::Identity(10.0f, 1.0f),
+                                       PoseSearchConfig(), c2f, out);
+  });
+  MESSAGE("c2f best within 1 deg: " << t.found[0] << " (24 cells), " << t.found[1]
+          << " (16 cells + lattice maxima) of 30; NotFound " << t.not_found[0] << ", "
+          << t.not_found[1] << "; most rotations scored " << t.most_scored[0] << ", "
+          << t.most_scored[1]);
+  CHECK(t.found[1] >= t.found[0] + 3);
+  CHECK(t.not_found[1] <= t.not_found[0]);
   // Fewer rotations scored: 1,331 + 16·27 + 27 + the lattice maxima (< 1,331 + 24·27 + 27).
-  CHECK(scored[1] < scored[0]);
-  CHECK(scored[1] <= 1331u + 16u * 27u + 27u + 100u);
+  CHECK(t.most_scored[1] < t.most_scored[0]);
+  CHECK(t.most_scored[1] <= 1331u + 16u * 27u + 27u + 100u);
   CHECK(CoarseToFineConfig().lattice_maxima == 0);
   CHECK(CoarseToFineConfig().cells_per_level == 24);
   // Out of range: lattice maxima on top of the blocks over kMaxSparseCells.
+  static StaticVector<MotionHypothesis, 16> out;
   CoarseToFineConfig big;
   big.cells_per_level = 50;
   big.last_level_cells = 50;

@@ -36,6 +36,16 @@ struct PoseSearchConfig {
   /// points at 50-60 % outliers for ~1 % of its time (examples/fig3/README.md) [-].
   std::uint8_t full_grid_local_maxima = 255;
   std::uint8_t nms_radius_cells = 1;  ///< NMS over a (2r+1)³ cell neighbourhood [cells]
+  /// Steps 4-5 of a cell start from the points whose Sampson error at the cell's rotation and
+  /// its peak's mean direction is at most seed_threshold_scale × outlier_threshold_rad (when
+  /// at least 5; 0: the points of the peak bin, as the paper). At 50-70 % outliers the truth's
+  /// peak bin holds mostly pairs with an outlier, while its direction is close enough to keep
+  /// most inliers within 4 × 0.005 rad: with 4, Fig. 3 gains 8-19 points at 50-70 % outliers
+  /// (full grid and coarse-to-fine) and loses none at 10-40 %. Off by default: on near-still
+  /// or jittered matches a wrong cell's wider seed then fits a translation to the noise and
+  /// outranks the degenerate (pure rotation) hypothesis, and on examples/two_view's
+  /// two_view_good.txt the coarse-to-fine best moved 1.1° off (examples/fig3/README.md) [-].
+  std::uint8_t seed_threshold_scale = 0;
   /// Pairs whose epipolar-plane normals are closer than this angle are skipped (Eq. 5 is
   /// ill-conditioned) [rad].
   float min_normal_angle_rad = DegToRad(3.0f);

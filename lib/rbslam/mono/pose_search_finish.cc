@@ -137,9 +137,19 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
     for (int d = 3; d < 5; ++d) {
       hyp.covariance(d, d) = config.translation_bin_rad * config.translation_bin_rad / 12.0f;
     }
-    if (extra && PopCount(vote_mask) < 5) continue;  // nothing to refine: cannot qualify
+    // The refinement's start: the peak bin's points, or (seed_threshold_scale > 0) the points
+    // near their epipolar planes at this cell's rotation and the peak's direction, which at
+    // 50-70 % outliers holds more of the inliers than the peak bin (mostly outlier pairs).
+    std::uint64_t seed = vote_mask;
+    if (config.seed_threshold_scale > 0) {
+      const std::uint64_t near = SelectInliers(
+          bearings, Rm, t_vote,
+          static_cast<float>(config.seed_threshold_scale) * config.outlier_threshold_rad);
+      if (PopCount(near) >= 5) seed = near;
+    }
+    if (extra && PopCount(seed) < 5) continue;  // nothing to refine: cannot qualify
     if (config.refine) {
-      std::uint64_t m = vote_mask;
+      std::uint64_t m = seed;
       bool hopeless = false;
       for (int pass = 0; pass < 3 && PopCount(m) >= 5; ++pass) {
         RefinedMotion rm;
