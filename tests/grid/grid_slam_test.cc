@@ -347,43 +347,6 @@ TEST_CASE("Same seed, same result; another seed, another result") {
   CHECK(same < 8);
 }
 
-TEST_CASE("The map size does not change a run: same scans, 6.4 m and 819 m squares, same poses") {
-  // The room loop with SMP in the 6.4 m square around the room and in squares of 819 m and
-  // 3277 m around the same centre (their origins 407 m and 1636 m from the room): the cell
-  // arithmetic is anchored on the cell lattice, not on the map's corner, so every pose and
-  // weight is the same float.
-  static const Path path = MakeLoop(kMaxPath);
-  const GridSlamParams params = RoomParams(Proposal::kScanMatching);
-  Run(slam, params, path, kSteps);
-  Se2f small_pose[8];
-  float small_w[8];
-  for (int i = 0; i < 8; ++i) {
-    small_pose[i] = slam.pose(i);
-    small_w[i] = slam.weight(i);
-  }
-  const std::uint32_t resamplings = slam.telemetry().total_resamplings;
-  const int patches = slam.telemetry().patches_in_use;
-  const float sides[] = {819.2f, 3276.8f};
-  for (const float side : sides) {
-    CAPTURE(side);
-    GridSlamParams big = params;
-    big.map = GridGeometry::Centered(2.5f, 2.0f, side, side, 0.05f);
-    REQUIRE(big.map.width > 16000);
-    Run(slam, big, path, kSteps);
-    int same = 0;
-    for (int i = 0; i < 8; ++i) {
-      same += slam.pose(i).x() == small_pose[i].x() && slam.pose(i).y() == small_pose[i].y() &&
-                      slam.pose(i).theta() == small_pose[i].theta() &&
-                      slam.weight(i) == small_w[i]
-                  ? 1
-                  : 0;
-    }
-    CHECK(same == 8);
-    CHECK(slam.telemetry().total_resamplings == resamplings);
-    CHECK(slam.telemetry().patches_in_use == patches);
-  }
-}
-
 /// Everything observable about the filter, to compare before/after a rejected call.
 struct Snapshot {
   Se2f pose[8];
@@ -413,6 +376,29 @@ struct Snapshot {
            nodes == f.trajectories().in_use() && pending == f.pending_scans();
   }
 };
+
+TEST_CASE("The map size does not change a run: same scans, 6.4 m and 819 m squares, same poses") {
+  // The room loop with SMP in the 6.4 m square around the room and in squares of 819 m and
+  // 3277 m around the same centre (their origins 407 m and 1636 m from the room): the cell
+  // arithmetic is anchored on the cell lattice, not on the map's corner, so every pose and
+  // weight is the same float, and the pool and trajectory use are the same.
+  static const Path path = MakeLoop(kMaxPath);
+  const GridSlamParams params = RoomParams(Proposal::kScanMatching);
+  Run(slam, params, path, kSteps);
+  static Snapshot small;
+  small.Take(slam);
+  const std::uint32_t resamplings = slam.telemetry().total_resamplings;
+  const float sides[] = {819.2f, 3276.8f};
+  for (const float side : sides) {
+    CAPTURE(side);
+    GridSlamParams big = params;
+    big.map = GridGeometry::Centered(2.5f, 2.0f, side, side, 0.05f);
+    REQUIRE(big.map.width > 16000);
+    Run(slam, big, path, kSteps);
+    CHECK(small.Equals(slam));
+    CHECK(slam.telemetry().total_resamplings == resamplings);
+  }
+}
 
 TEST_CASE("Bad input returns a Status and leaves the filter unchanged (rng included)") {
   static const Path path = MakeLoop(kMaxPath);
