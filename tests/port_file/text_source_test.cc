@@ -38,6 +38,12 @@ std::string Transcript(LineReader* r, const TextSource& source) {
   return out;
 }
 
+std::string ManyLines(int n) {
+  std::string text;
+  for (int i = 0; i < n; ++i) text += "line " + std::to_string(i) + (i % 7 ? "\n" : " \r\n");
+  return text;
+}
+
 std::string GzipBytes(const std::string& text) {
   const std::string path = TempPath("text_source.gz");
   WriteGz(path, text);
@@ -58,6 +64,7 @@ TEST_CASE("TextSource: a memory text reads as the file with the same bytes, plai
       std::string("ab\n") + '\0' + "cd\n",
       "ok\n" + over + "\nafter\n",
       std::string(LineReader::kMaxLineBytes - 1, 'a') + "\nx\n",
+      ManyLines(30000),  // ~300 KB: beyond zlib's 128 KB buffer
   };
   auto r = std::make_unique<LineReader>();
   const std::string path = TempPath("text_source.txt");

@@ -1,6 +1,5 @@
 #include "rbslam/port_file/line_reader.h"
 
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -77,7 +76,8 @@ Status LineReader::Open(const TextSource& source) {
       ::close(fd);
       return error_.Set(Status::Unavailable(), 0, "cannot create an in-memory file");
     }
-    // The whole text fits in one read; zlib's minimum beyond that (it doubles it for output).
+    // A buffer no larger than the text (64 B at least): a short text does not cost zlib's
+    // 128 KB input + 256 KB output buffers on every Open.
     buffer_bytes = static_cast<unsigned>(
         std::clamp<std::size_t>(source.size() + 1, 64, kFileBufferBytes));
   } else {
