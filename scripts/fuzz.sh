@@ -20,7 +20,7 @@ BUILD_ROOT=${RBSLAM_BUILD_ROOT:-$ROOT/build-matrix}
 DIR=$BUILD_ROOT/fuzz
 JOBS=${RBSLAM_JOBS:-2}
 SECONDS_EACH=30
-ALL=(carmen breezy line_reader_plain line_reader_gzip matches png jpeg pnm ground_truth euroc)
+ALL=(carmen breezy line_reader_plain line_reader_gzip matches png jpeg pnm ground_truth euroc landmarks)
 
 targets=()
 for arg in "$@"; do

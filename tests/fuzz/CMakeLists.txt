@@ -1,6 +1,7 @@
 # libFuzzer targets, one per parser: CARMEN, BreezySLAM, the line reader over plain
 # and gzip input, the two-view matches file, the PNG / JPEG / PNM decoders, the TUM / EuRoC /
-# Tsukuba ground-truth readers and the EuRoC IMU / sensor.yaml readers. Built only when the
+# Tsukuba ground-truth readers, the EuRoC IMU / sensor.yaml readers and the evaluator's landmark
+# rows (examples/mono_eval's landmark_io.cc, compiled in). Built only when the
 # C++ compiler is clang with libFuzzer (-fsanitize=fuzzer); elsewhere this folder does nothing.
 # scripts/fuzz.sh configures such a build (-DRBSLAM_FUZZ=ON instruments the libraries too),
 # writes the seed corpus (rbslam_fuzz_seeds) and runs every target for a bounded time.
@@ -26,7 +27,7 @@ find_package(JPEG REQUIRED)
 find_package(ZLIB REQUIRED)
 
 set(RBSLAM_FUZZ_TARGETS carmen breezy line_reader_plain line_reader_gzip matches png jpeg pnm
-    ground_truth euroc)
+    ground_truth euroc landmarks)
 set(_all)
 foreach(_t IN LISTS RBSLAM_FUZZ_TARGETS)
   add_executable(rbslam_fuzz_${_t} fuzz_${_t}.cc)
@@ -37,6 +38,9 @@ foreach(_t IN LISTS RBSLAM_FUZZ_TARGETS)
   target_link_options(rbslam_fuzz_${_t} PRIVATE -fsanitize=fuzzer,address,undefined)
   list(APPEND _all rbslam_fuzz_${_t})
 endforeach()
+set(_eval ${PROJECT_SOURCE_DIR}/examples/mono_eval)
+target_sources(rbslam_fuzz_landmarks PRIVATE ${_eval}/src/landmark_io.cc)
+target_include_directories(rbslam_fuzz_landmarks PRIVATE ${_eval}/include ${_eval}/src)
 add_executable(rbslam_fuzz_seeds make_seeds.cc)
 target_include_directories(rbslam_fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../port_file)
 target_link_libraries(rbslam_fuzz_seeds PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG)

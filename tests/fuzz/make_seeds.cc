@@ -110,6 +110,11 @@ int main(int argc, char** argv) {
     if (text.size() > 8192 || text.empty()) continue;  // small ones only
     Seed("ground_truth", std::string("tum_") + t, "0" + text);
   }
+  for (const char* l : {"landmarks_cov", "bad_landmarks"}) {
+    const std::string text = ReadFile(src + "/tests/mono_eval/data/" + l + ".txt");
+    if (!text.empty()) Seed("landmarks", l, text);
+  }
+  Seed("landmarks", "three", std::string("# x y z\n1 2 3\n\n-0.5 0.25 4e2\n"));
   Seed("ground_truth", "euroc",
        "1#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
        "q_RS_z []\n1403636580838555648,4.688319,-1.786938,0.783338,1,0,0,0,-0.027876\n"
