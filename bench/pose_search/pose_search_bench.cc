@@ -184,10 +184,16 @@ void InterleavedRows(const float* rates, std::size_t n_rates, int trials) {
   Setting full_24 = full;
   full_24.label = "refine_local_maxima only";
   full_24.config.full_grid_local_maxima = 0;
+  Setting full_peak = full;
+  full_peak.label = "seed_threshold_scale 0";
+  full_peak.config.seed_threshold_scale = 0;
   Setting full_near = full;
   full_near.label = "seed_threshold_scale 4";
   full_near.config.seed_threshold_scale = 4;
   Setting c2f{"given c2f", true, g_config, g_c2f};
+  Setting c2f_peak = c2f;
+  c2f_peak.label = "seed_threshold_scale 0";
+  c2f_peak.config.seed_threshold_scale = 0;
   Setting c2f_near = c2f;
   c2f_near.label = "seed_threshold_scale 4";
   c2f_near.config.seed_threshold_scale = 4;
@@ -199,9 +205,9 @@ void InterleavedRows(const float* rates, std::size_t n_rates, int trials) {
               g_config.seed_threshold_scale, g_config.full_grid_local_maxima);
   for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("full grid", full_24, full, rates[r], trials);
   for (std::size_t r = 0; r < n_rates; ++r) {
-    InterleavedRow("full grid", full, full_near, rates[r], trials);
+    InterleavedRow("full grid", full_peak, full_near, rates[r], trials);
   }
-  for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("c2f", c2f, c2f_near, rates[r], trials);
+  for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("c2f", c2f_peak, c2f_near, rates[r], trials);
   for (std::size_t r = 0; r < n_rates; ++r) InterleavedRow("c2f", c2f, high, rates[r], trials);
 }
 

@@ -36,15 +36,17 @@ struct PoseSearchConfig {
   /// points at 50-60 % outliers for ~1 % of its time (examples/fig3/README.md) [-].
   std::uint8_t full_grid_local_maxima = 255;
   std::uint8_t nms_radius_cells = 1;  ///< NMS over a (2r+1)³ cell neighbourhood [cells]
-  /// Steps 4-5 of a cell start from the points whose Sampson error at the cell's rotation and
-  /// its peak's mean direction is at most seed_threshold_scale × outlier_threshold_rad (when
-  /// at least 5; 0: the points of the peak bin, as the paper). At 50-70 % outliers the truth's
-  /// peak bin holds mostly pairs with an outlier, while its direction is close enough to keep
-  /// most inliers within 4 × 0.005 rad: with 4, Fig. 3 gains 8-19 points at 50-70 % outliers
-  /// (full grid and coarse-to-fine) and loses none at 10-40 %. Off by default: on near-still
-  /// or jittered matches a wrong cell's wider seed then fits a translation to the noise and
-  /// outranks the degenerate (pure rotation) hypothesis, and on examples/two_view's
-  /// two_view_good.txt the coarse-to-fine best moved 1.1° off (examples/fig3/README.md) [-].
+  /// Steps 4-5 of a cell start from the points of its peak bin (0, the paper) or, with K > 0,
+  /// also from the points whose Sampson error at the cell's rotation and its peak's mean
+  /// direction is at most K × outlier_threshold_rad (when at least 5): a cell above h1 is
+  /// refined from both starts and keeps the cheaper result, a cell below h1
+  /// (refine_local_maxima) only from the wider one; and a low-parallax hypothesis whose
+  /// inliers a pure rotation explains is made degenerate. At 50-70 % outliers the truth's peak
+  /// bin holds mostly pairs with an outlier while its direction keeps most inliers within
+  /// 4 × 0.005 rad: with 4, Fig. 3 gains 4-19 points at 50-70 % outliers (full grid and
+  /// coarse-to-fine). Off by default: it costs the coarse-to-fine search 5-8 % more time, and
+  /// on New Tsukuba it moved the full grid's ATE by +0.01 / +0.05 % (640×480 / 320×240;
+  /// coarse-to-fine −0.03 / −0.25 %) (examples/fig3/README.md) [-].
   std::uint8_t seed_threshold_scale = 0;
   /// Pairs whose epipolar-plane normals are closer than this angle are skipped (Eq. 5 is
   /// ill-conditioned) [rad].

@@ -140,44 +140,94 @@ std::size_t PoseSearchCore::Finish(const RotationGrid& grid, const PoseSearchCon
     // The refinement's start: the peak bin's points, or (seed_threshold_scale > 0) the points
     // near their epipolar planes at this cell's rotation and the peak's direction, which at
     // 50-70 % outliers holds more of the inliers than the peak bin (mostly outlier pairs).
-    std::uint64_t seed = vote_mask;
+    // A cell above h1 is refined from both starts (the wider one can also take in outliers
+    // near the epipolar lines and settle in a wrong basin), the cheaper result kept; a cell
+    // below h1 (refine_local_maxima) only from the wider one.
+    std::uint64_t starts[2] = {vote_mask, 0};
+    int n_starts = 1;
     if (config.seed_threshold_scale > 0) {
       const std::uint64_t near = SelectInliers(
           bearings, Rm, t_vote,
           static_cast<float>(config.seed_threshold_scale) * config.outlier_threshold_rad);
-      if (PopCount(near) >= 5) seed = near;
-    }
-    if (extra && PopCount(seed) < 5) continue;  // nothing to refine: cannot qualify
-    if (config.refine) {
-      std::uint64_t m = seed;
-      bool hopeless = false;
-      for (int pass = 0; pass < 3 && PopCount(m) >= 5; ++pass) {
-        RefinedMotion rm;
-        // An extra candidate's first pass is a screen: at most 5 iterations.
-        const std::int32_t iterations =
-            extra && pass == 0 ? std::min<std::int32_t>(config.refinement_iterations, 5)
-                               : config.refinement_iterations;
-        const Status st = RefineMotion(bearings, m, hyp.camera1_R_camera2, hyp.camera1_t_camera2,
-                                       iterations, config.bearing_sigma_rad, &rm);
-        if (!st.ok() && st.code() != StatusCode::kInternal) break;
-        hyp.camera1_R_camera2 = rm.camera1_R_camera2;
-        hyp.camera1_t_camera2 = rm.camera1_t_camera2;
-        if (st.ok()) hyp.covariance = rm.covariance;
-        hyp.flags |= kHypothesisRefined;
-        // Step 5: outliers by Sampson error over all points.
-        const std::uint64_t next = SelectInliers(bearings, rm.camera1_R_camera2.matrix(),
-                                                 rm.camera1_t_camera2,
-                                                 config.outlier_threshold_rad, &hyp.rms_error);
-        const bool same = next == m;
-        m = next;
-        mask = m;
-        // An extra candidate that keeps too few inliers after a pass is not pursued (cost).
-        hopeless = extra && PopCount(m) < config.min_inliers;
-        if (same || hopeless) break;
+      if (PopCount(near) >= 5 && near != vote_mask) {
+        if (extra) {
+          starts[0] = near;
+        } else {
+          starts[1] = near;
+          n_starts = 2;
+        }
       }
-      if (hopeless) continue;
+    }
+    if (extra && PopCount(starts[0]) < 5) continue;  // nothing to refine: cannot qualify
+    if (config.refine) {
+      const MotionHypothesis start = hyp;
+      MotionHypothesis kept_hyp = hyp;
+      std::uint64_t kept_mask = vote_mask;
+      float kept_cost = 0.0f;
+      bool have = false;
+      for (int si = 0; si < n_starts; ++si) {
+        hyp = start;
+        std::uint64_t m = starts[si];
+        bool hopeless = false;
+        for (int pass = 0; pass < 3 && PopCount(m) >= 5; ++pass) {
+          RefinedMotion rm;
+          // An extra candidate's first pass is a screen: at most 5 iterations.
+          const std::int32_t iterations =
+              extra && pass == 0 ? std::min<std::int32_t>(config.refinement_iterations, 5)
+                                 : config.refinement_iterations;
+          const Status st = RefineMotion(bearings, m, hyp.camera1_R_camera2,
+                                         hyp.camera1_t_camera2, iterations,
+                                         config.bearing_sigma_rad, &rm);
+          if (!st.ok() && st.code() != StatusCode::kInternal) break;
+          hyp.camera1_R_camera2 = rm.camera1_R_camera2;
+          hyp.camera1_t_camera2 = rm.camera1_t_camera2;
+          if (st.ok()) hyp.covariance = rm.covariance;
+          hyp.flags |= kHypothesisRefined;
+          // Step 5: outliers by Sampson error over all points.
+          const std::uint64_t next = SelectInliers(bearings, rm.camera1_R_camera2.matrix(),
+                                                   rm.camera1_t_camera2,
+                                                   config.outlier_threshold_rad, &hyp.rms_error);
+          const bool same = next == m;
+          m = next;
+          // An extra candidate that keeps too few inliers after a pass is not pursued (cost).
+          hopeless = extra && PopCount(m) < config.min_inliers;
+          if (same || hopeless) break;
+        }
+        if (hopeless) continue;
+        const float cost =
+            n_starts > 1 ? RobustCost(bearings, hyp.camera1_R_camera2.matrix(),
+                                      hyp.camera1_t_camera2, config.outlier_threshold_rad, false)
+                         : 0.0f;
+        if (!have || cost < kept_cost) {
+          have = true;
+          kept_cost = cost;
+          kept_hyp = hyp;
+          kept_mask = m;
+        }
+      }
+      if (!have) continue;
+      hyp = kept_hyp;
+      mask = kept_mask;
     }
     hyp.median_parallax = MedianParallax(bearings, mask, hyp.camera1_R_camera2.matrix());
+    // With the wider start: a low-parallax hypothesis whose inliers a pure rotation explains
+    // (median parallax at the best rotation alone within degenerate_parallax_rad) is
+    // degenerate too. On near-still matches the wider start otherwise lets a rotation off by a
+    // few tenths of a degree plus a translation fitted to the noise pass the parallax test at
+    // its own R and outrank the pure rotation.
+    if (config.seed_threshold_scale > 0 && config.refine &&
+        hyp.median_parallax > config.degenerate_parallax_rad &&
+        hyp.median_parallax < config.low_parallax_rad && PopCount(mask) >= 2) {
+      RefinedMotion rr;
+      if (RefineRotation(bearings, mask, hyp.camera1_R_camera2, config.refinement_iterations,
+                         config.bearing_sigma_rad, &rr).ok()) {
+        const float p = MedianParallax(bearings, mask, rr.camera1_R_camera2.matrix());
+        if (p <= config.degenerate_parallax_rad) {
+          hyp.camera1_R_camera2 = rr.camera1_R_camera2;
+          hyp.median_parallax = p;
+        }
+      }
+    }
     if (hyp.median_parallax <= config.degenerate_parallax_rad) {
       // Pure rotation: the inliers are explained by R alone, t is undefined (not returned).
       hyp.flags |= kHypothesisDegenerate;
