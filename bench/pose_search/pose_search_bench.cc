@@ -172,6 +172,14 @@ void InterleavedRow(const char* what, const Setting& a, const Setting& b, float 
               ms[1] / runs, 100.0 * ok[1] / runs, ms[1] / ms[0]);
 }
 
+// `base` with PoseSearchConfig::seed_threshold_scale = k (0 or 4), labelled so.
+Setting WithSeedScale(const Setting& base, int k) {
+  Setting s = base;
+  s.label = k == 0 ? "seed_threshold_scale 0" : "seed_threshold_scale 4";
+  s.config.seed_threshold_scale = static_cast<std::uint8_t>(k);
+  return s;
+}
+
 // The interleaved rows: each of the library's later choices against the setting without it,
 // on top of the given settings (g_config, g_c2f).
 void InterleavedRows(const float* rates, std::size_t n_rates, int trials) {
@@ -184,19 +192,11 @@ void InterleavedRows(const float* rates, std::size_t n_rates, int trials) {
   Setting full_24 = full;
   full_24.label = "refine_local_maxima only";
   full_24.config.full_grid_local_maxima = 0;
-  Setting full_peak = full;
-  full_peak.label = "seed_threshold_scale 0";
-  full_peak.config.seed_threshold_scale = 0;
-  Setting full_near = full;
-  full_near.label = "seed_threshold_scale 4";
-  full_near.config.seed_threshold_scale = 4;
+  const Setting full_peak = WithSeedScale(full, 0);
+  const Setting full_near = WithSeedScale(full, 4);
   Setting c2f{"given c2f", true, g_config, g_c2f};
-  Setting c2f_peak = c2f;
-  c2f_peak.label = "seed_threshold_scale 0";
-  c2f_peak.config.seed_threshold_scale = 0;
-  Setting c2f_near = c2f;
-  c2f_near.label = "seed_threshold_scale 4";
-  c2f_near.config.seed_threshold_scale = 4;
+  const Setting c2f_peak = WithSeedScale(c2f, 0);
+  const Setting c2f_near = WithSeedScale(c2f, 4);
   Setting high = c2f;
   high.label = "HighOutliers()";
   high.c2f = rbslam::mono::CoarseToFineConfig::HighOutliers();
