@@ -988,6 +988,51 @@ TEST_CASE("PoseSearch: refining from the points near the peak's epipolar planes 
   CHECK(PoseSearchConfig().seed_threshold_scale == 0);
 }
 
+TEST_CASE("PoseSearch: with the wider start, jittered standing-still matches stay degenerate") {
+  // A camera standing still with ~0.3 px of tracking noise (examples/two_view's jitter.txt,
+  // f = 300 px): a pure rotation explains every match. The wider start lets a cell a few
+  // tenths of a degree off fit a translation to the jitter; the pure-rotation check keeps the
+  // best hypothesis degenerate, with both starts as with the peak bin's alone.
+  const float px[14][4] = {{12, 30, 11.84f, 30.03f},    {250, 40, 249.92f, 40.06f},
+                           {40, 210, 40.08f, 209.74f},  {160, 100, 160.12f, 99.8f},
+                           {290, 200, 290.15f, 200.27f}, {80, 150, 79.81f, 149.93f},
+                           {220, 160, 220.2f, 159.72f}, {130, 30, 129.77f, 30.23f},
+                           {20, 100, 20.17f, 99.88f},   {300, 120, 299.86f, 120.08f},
+                           {60, 60, 60.29f, 59.9f},     {200, 220, 199.76f, 220.2f},
+                           {110, 190, 110.04f, 189.71f}, {270, 80, 269.83f, 80.16f}};
+  Vec3f q1[14];
+  Vec3f q2[14];
+  for (int i = 0; i < 14; ++i) {
+    q1[i] = Vec3f((px[i][0] - 159.5f) / 300.0f, (px[i][1] - 119.5f) / 300.0f, 1.0f);
+    q2[i] = Vec3f((px[i][2] - 159.5f) / 300.0f, (px[i][3] - 119.5f) / 300.0f, 1.0f);
+  }
+  static StaticVector<MotionHypothesis, 16> out;
+  for (int k = 0; k < 2; ++k) {
+    CAPTURE(k);
+    PoseSearchConfig config;
+    config.seed_threshold_scale = k == 0 ? 0 : 4;
+    for (int c2f = 0; c2f < 2; ++c2f) {
+      CAPTURE(c2f);
+      Status st;
+      {
+        NoHeapScope guard;
+        const RotationSearchRegion region = RotationSearchRegion::Identity(10.0f, 1.0f);
+        st = c2f == 1 ? g_search.SearchCoarseToFine(Span<const Vec3f>(q1, 14),
+                                                    Span<const Vec3f>(q2, 14), region, config,
+                                                    CoarseToFineConfig(), &out)
+                      : g_search.Search(Span<const Vec3f>(q1, 14), Span<const Vec3f>(q2, 14),
+                                        region, config, &out);
+      }
+      CHECK(test::AllocationsWhileArmed() == 0);
+      REQUIRE(st.ok());
+      REQUIRE(out.size() >= 1);
+      CHECK((out[0].flags & kHypothesisDegenerate) != 0);
+      CHECK(out[0].camera1_t_camera2 == Vec3f::Zero());
+      CHECK(AngleDeg(out[0].camera1_R_camera2, So3f()) < 0.1f);
+    }
+  }
+}
+
 TEST_CASE("PoseSearch: coarse-to-fine lattice maxima lift Fig. 3's 50 % outlier scenes") {
   // HighOutliers() (16 lattice cells refined into 1° blocks, the other level-0 local maxima
   // scored alone and refined) against the default (24 blocks, no lattice maxima), which
