@@ -45,8 +45,8 @@ struct PoseSearchConfig {
   /// bin holds mostly pairs with an outlier while its direction keeps most inliers within
   /// 4 × 0.005 rad: with 4, Fig. 3 gains 4-19 points at 50-70 % outliers (full grid and
   /// coarse-to-fine). Off by default: it costs the coarse-to-fine search 5-8 % more time, and
-  /// on New Tsukuba it moved the full grid's ATE by +0.01 / +0.05 % (640×480 / 320×240;
-  /// coarse-to-fine −0.03 / −0.25 %) (examples/fig3/README.md) [-].
+  /// on New Tsukuba at 640×480 it made both filters worse (mean ATE of seeds 1-8: +0.06 %
+  /// coarse-to-fine, +0.05 % full grid) (examples/fig3/README.md) [-].
   std::uint8_t seed_threshold_scale = 0;
   /// Pairs whose epipolar-plane normals are closer than this angle are skipped (Eq. 5 is
   /// ill-conditioned) [rad].
