@@ -473,16 +473,15 @@ rbslam_status rbslam_grid_world_to_cell(const rbslam_grid* g, float x, float y, 
   if (!Valid(g) || cx == nullptr || cy == nullptr || !Finite(x) || !Finite(y)) {
     return RBSLAM_INVALID_ARGUMENT;
   }
-  const rbslam::GridGeometry& m = g->core->params().map;
-  // Range-check in float before converting (a far point must not overflow the int cast).
-  const float fx = std::floor((x - m.origin_x) / m.resolution);
-  const float fy = std::floor((y - m.origin_y) / m.resolution);
-  if (!(fx >= 0.0f && fx < static_cast<float>(m.width) && fy >= 0.0f &&
-        fy < static_cast<float>(m.height))) {
-    return RBSLAM_OUT_OF_RANGE;
-  }
-  *cx = static_cast<std::int32_t>(fx);
-  *cy = static_cast<std::int32_t>(fy);
+  // The filter's own cell arithmetic (CellFrame: far points clamp before any conversion), so a
+  // point near a cell border names the cell the filter writes.
+  const rbslam::OccupancyGrid& map = g->core->best_map();
+  int ix = 0;
+  int iy = 0;
+  map.WorldToCell(x, y, &ix, &iy);
+  if (!map.Contains(ix, iy)) return RBSLAM_OUT_OF_RANGE;
+  *cx = static_cast<std::int32_t>(ix);
+  *cy = static_cast<std::int32_t>(iy);
   return RBSLAM_OK;
 }
 
