@@ -6,5 +6,5 @@ rbslam_add_test_suite(mono SOURCES
   eight_point_test.cc
   ransac_eight_point_test.cc
   DEPS rbslam::mono
-  SHARDS "full_grid=*full_grid_local_maxima*" "fig3=*Fig. 3's*" "random=*random noise-free poses*"
+  SHARDS "full_grid=*full_grid_local_maxima*" "fig3=*Fig. 3's*" "random=*random noise-free poses*" "seed=*epipolar planes*"
 )
