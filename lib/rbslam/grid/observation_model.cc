@@ -12,9 +12,6 @@ int ThresholdQ(float log_odds) {
   return q > 127.0f ? 127 : (q < -128.0f ? -128 : static_cast<int>(q));
 }
 
-/// floor() to a cell coordinate, clamped (occupancy_grid.h): a beam endpoint far outside the map
-/// (a particle that drifted away, a huge range) reads as unknown instead of overflowing int.
-inline int FloorToInt(float x) { return FloorToCell(x); }
 
 /// The laser pose in lattice cell units (CellFrame: independent of the map's extent): rotation
 /// evaluated once per scan, translation divided by the resolution, so endpoints map to cells
@@ -45,8 +42,10 @@ float NearestHitDistanceSq(const OccupancyGrid& grid, const CellPose& pose,
   float eu = 0.0f;
   float ev = 0.0f;
   pose.Act(beam.hit, &eu, &ev);
-  const int lx = FloorToInt(eu);
-  const int ly = FloorToInt(ev);
+  // FloorToCell clamps: an endpoint far outside the map (a particle that drifted away, a huge
+  // range) reads as unknown instead of overflowing int.
+  const int lx = FloorToCell(eu);
+  const int ly = FloorToCell(ev);
   // Endpoint relative to the centre of its cell [cells].
   const float rx = eu - (static_cast<float>(lx) + 0.5f);
   const float ry = ev - (static_cast<float>(ly) + 0.5f);
@@ -118,8 +117,8 @@ float NearestHitDistanceSq(const OccupancyGrid& grid, const CellPose& pose,
           float fu = 0.0f;
           float fv = 0.0f;
           pose.Act(beam.free, &fu, &fv);
-          ox = FloorToInt(fu) - lx;
-          oy = FloorToInt(fv) - ly;
+          ox = FloorToCell(fu) - lx;
+          oy = FloorToCell(fv) - ly;
           have_offset = true;
         }
         if (grid.LogOddsQ(cx + ox, cy + oy) > occupied_q) continue;
