@@ -7,4 +7,5 @@ rbslam_add_test_suite(mono SOURCES
   ransac_eight_point_test.cc
   DEPS rbslam::mono
   SHARDS "full_grid=*full_grid_local_maxima*" "fig3=*Fig. 3's*" "random=*random noise-free poses*" "seed=*epipolar planes*"
+  STATISTICAL full_grid fig3 seed
 )
