@@ -285,7 +285,8 @@ TEST_CASE("MonoSlam: a static camera never initialises a map and never drifts") 
     TrackObservation obs[64];
     const int n = scene.Observe(0, rng, obs, 64);
     rbslam::test::NoHeapScope guard;
-    for (int k = 0; k < 60; ++k) {
+    const int frames = kOnBoard ? 20 : 60;  // each frame runs a (degenerate) pose search
+    for (int k = 0; k < frames; ++k) {
       static_cast<void>(slam.AddFrame(Span<const TrackObservation>(obs, static_cast<std::size_t>(n)), k * 0.1));
     }
     CHECK_FALSE(slam.has_map());
