@@ -211,6 +211,8 @@ void Run(const RunOptions& o, RunReport* rep) {
   if (o.min_score_fraction >= 0.0f) params.matcher.min_score_fraction = o.min_score_fraction;
   params.observation.scale = o.observation_scale;
   if (o.weight_scale > 0.0f) params.weight_scale = o.weight_scale;
+  params.smp_start = o.smp_start;
+  params.smp_start_scale = o.smp_start_scale;
   params.observation.sigma_hit = o.sigma_hit;
   params.observation.window_cells = o.window_cells;
   const float m2 = o.motion_noise_scale * o.motion_noise_scale;

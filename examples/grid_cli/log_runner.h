@@ -56,6 +56,8 @@ struct RunOptions {
   /// CARMEN logs mark no return as 51.1-51.25 m or 81.83-81.91 m; clearing free space along those
   /// beams erased walls (fans through walls) and made matches fail.
   float no_return_above = 50.0f;
+  SmpStart smp_start = GridSlamParams().smp_start;          ///< GridSlamParams::smp_start.
+  float smp_start_scale = GridSlamParams().smp_start_scale;  ///< GridSlamParams::smp_start_scale.
   float weight_scale = -1.0f;        ///< GridSlamParams::weight_scale (< 0: the library default).
   ScanMatcherParams matcher;         ///< linear_step / angular_step / refinements / max_evaluations
                                      ///< are taken from here (odometry_weight above wins).

@@ -73,6 +73,13 @@ void DeclareFlags(Flags& f, RunOptions& o, std::vector<std::string>* logs, bool*
   f.Float("--obs-scale", &o.observation_scale, 0.001f, 1.0f, "", "observation-model scale");
   f.Float("--weight-scale", &o.weight_scale, 0.001f, 1.0f, "", "importance-weight tempering")
       .DefaultText("0.15");
+  f.Choice("--smp-start", &o.smp_start,
+           {{"prediction", SmpStart::kPrediction}, {"sample", SmpStart::kSample},
+            {"sample-then-prediction", SmpStart::kSampleThenPrediction}},
+           "SMP: the matcher starts at the odometry prediction, at a motion-model draw, or at a "
+           "draw and then the prediction if that match is poor");
+  f.Float("--smp-start-scale", &o.smp_start_scale, 0.01f, 10.0f, "",
+          "SMP: std-dev scale of the matcher start's motion-model draw");
   f.Float("--sigma-hit", &o.sigma_hit, 0.001f, 10.0f, "m", "observation model sigma_hit");
   f.Int("--window", &o.window_cells, 0, 4, "observation model search half-width [cells]");
   f.Int("--beam-stride", &o.beam_stride, 1, 720, "LP localisation particles: every S-th beam");

@@ -168,6 +168,7 @@ static void default_params_are_the_cpp_defaults(void) {
   CHECK(p.look_ahead.scan_matched == 0 && p.look_ahead.guide_on_poor_match == 0);
   CHECK(p.weight_scale == 0.15f && p.resample_threshold == 0.5f);
   CHECK(p.resampling == RBSLAM_RESAMPLING_SYSTEMATIC);
+  CHECK(p.smp_start == RBSLAM_SMP_START_SAMPLE_THEN_PREDICTION && p.smp_start_scale == 0.5f);
   CHECK(p.max_translation_increment_m == 5.0f && p.max_rotation_increment_rad == 3.5f);
   rbslam_grid_default_params(NULL);
 }
@@ -195,7 +196,7 @@ static void init_rejects_bad_params(void) {
   const rbslam_grid_params good = room_params(RBSLAM_PROPOSAL_SCAN_MATCHING);
   rbslam_grid_params p;
   int k;
-  for (k = 0; k < 16; ++k) {
+  for (k = 0; k < 18; ++k) {
     rbslam_status expected = RBSLAM_INVALID_ARGUMENT;
     rbslam_status st;
     p = good;
@@ -215,6 +216,8 @@ static void init_rejects_bad_params(void) {
       case 12: p.look_ahead.steps = 6; expected = RBSLAM_OUT_OF_RANGE; break;
       case 13: p.weight_scale = 0.0f; break;
       case 14: p.motion.alpha1 = (float)NAN; break;
+      case 15: p.smp_start = (rbslam_smp_start)3; break;
+      case 16: p.smp_start_scale = 0.0f; break;
       default: p.observation.sigma_hit_m = -1.0f; break;
     }
     st = rbslam_grid_init(g_small, sizeof g_small, RBSLAM_GRID_SMALL, &p, &g);

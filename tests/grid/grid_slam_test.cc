@@ -170,7 +170,7 @@ RunStats CheckRoomLoop(const char* label, const GridSlamParams& params, int step
                        float mean_m) {
   static const Path path = MakeLoop(kMaxPath);
   const RunStats s = Run(slam, params, path, steps);
-  MESSAGE(label, ": final ", s.final_error, " m, mean ", s.mean_error, " m, odometry ",
+  MESSAGE(doctest::String(label), ": final ", s.final_error, " m, mean ", s.mean_error, " m, odometry ",
           s.dead_reckoning, " m, fallbacks ", slam.telemetry().smp_fallbacks);
   CHECK(s.trajectory == steps);
   CHECK(s.final_error < final_m);
@@ -195,9 +195,30 @@ TEST_CASE("SMP tracks the room loop closely") {
     world.Scan(path.truth[t], kBeams, kAngleMin, kAngleInc, kRangeMax, &scan);
     REQUIRE(slam.Update(path.odometry[t], scan.view()).ok());
     CHECK(slam.telemetry().smp_fallbacks == (t == 0 ? 8 : 0));
-    // Every particle's hill climb evaluates the start and at least one ring of 6 neighbours.
+    // Every particle's hill climb evaluates the start and at least one ring of 6 neighbours;
+    // a poor match from the drawn start climbs again from the prediction (at most twice).
     CHECK(slam.telemetry().smp_evaluations >= 8 * 7);
-    CHECK(slam.telemetry().smp_evaluations <= 8 * RoomParams(Proposal::kScanMatching).matcher.max_evaluations);
+    CHECK(slam.telemetry().smp_evaluations <= 2 * 8 * RoomParams(Proposal::kScanMatching).matcher.max_evaluations);
+    if (t == 0) CHECK(slam.telemetry().smp_evaluations >= 2 * 8 * 7);
+  }
+}
+
+TEST_CASE("SMP from motion-model starts tracks the room loop; the starts are drawn") {
+  GridSlamParams from_prediction = RoomParams(Proposal::kScanMatching);
+  from_prediction.smp_start = SmpStart::kPrediction;
+  const RunStats predicted =
+      CheckRoomLoop("SMP predicted starts", from_prediction, kSteps, 0.1f, 0.1f);
+  for (const SmpStart start : {SmpStart::kSample, SmpStart::kSampleThenPrediction}) {
+    for (const float scale : {1.0f, 0.5f}) {
+      GridSlamParams params = RoomParams(Proposal::kScanMatching);
+      params.smp_start = start;
+      params.smp_start_scale = scale;
+      const RunStats s = CheckRoomLoop(
+          start == SmpStart::kSample ? "SMP sampled starts" : "SMP sampled, then predicted",
+          params, kSteps, 0.1f, 0.1f);
+      // The draws are made: the same seed from the prediction gives another path.
+      CHECK(s.mean_error != predicted.mean_error);
+    }
   }
 }
 
@@ -464,7 +485,13 @@ TEST_CASE("Bad input returns a Status and leaves the filter unchanged (rng inclu
           bad_params = params;
           bad_params.weight_scale = w;
           CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
+          bad_params = params;
+          bad_params.smp_start_scale = w == 1.5f ? 101.0f : w;
+          CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
         }
+        bad_params = params;
+        bad_params.smp_start = static_cast<SmpStart>(7);
+        CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
         CHECK(before.Equals(slam));
       }
       REQUIRE(slam.Update(path.odometry[t], scan.view()).ok());

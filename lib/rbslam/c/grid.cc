@@ -79,7 +79,10 @@ Status Convert(const rbslam_grid_params& p, std::int32_t table_patches, GridSlam
                Se2f* start) {
   const int proposal = rbslam::c_api::EnumInt(p.proposal);
   const int resampling = rbslam::c_api::EnumInt(p.resampling);
+  const int smp_start = rbslam::c_api::EnumInt(p.smp_start);
   if (proposal < RBSLAM_PROPOSAL_ODOMETRY || proposal > RBSLAM_PROPOSAL_LOOK_AHEAD ||
+      smp_start < RBSLAM_SMP_START_PREDICTION ||
+      smp_start > RBSLAM_SMP_START_SAMPLE_THEN_PREDICTION ||
       resampling < RBSLAM_RESAMPLING_SYSTEMATIC || resampling > RBSLAM_RESAMPLING_RESIDUAL ||
       !IsBool(p.look_ahead.scan_matched) || !IsBool(p.look_ahead.guide_on_poor_match) ||
       p.particles < 0) {
@@ -149,6 +152,8 @@ Status Convert(const rbslam_grid_params& p, std::int32_t table_patches, GridSlam
   c.matcher.prior_step_fraction = p.matcher.prior_step_fraction;
   c.smp_sigma_xy = p.smp_sigma_xy_m;
   c.smp_sigma_theta = p.smp_sigma_theta_rad;
+  c.smp_start = static_cast<rbslam::SmpStart>(smp_start);
+  c.smp_start_scale = p.smp_start_scale;
   c.look_ahead.localisation_particles = p.look_ahead.localisation_particles;
   c.look_ahead.steps = p.look_ahead.steps;
   c.look_ahead.resample_threshold = p.look_ahead.resample_threshold;
@@ -264,6 +269,8 @@ void rbslam_grid_default_params(rbslam_grid_params* p) {
   p->matcher.prior_step_fraction = c.matcher.prior_step_fraction;
   p->smp_sigma_xy_m = c.smp_sigma_xy;
   p->smp_sigma_theta_rad = c.smp_sigma_theta;
+  p->smp_start = static_cast<rbslam_smp_start>(static_cast<int>(c.smp_start));
+  p->smp_start_scale = c.smp_start_scale;
   p->look_ahead.localisation_particles = c.look_ahead.localisation_particles;
   p->look_ahead.steps = c.look_ahead.steps;
   p->look_ahead.resample_threshold = c.look_ahead.resample_threshold;

@@ -54,6 +54,14 @@ typedef enum rbslam_resampling {
   RBSLAM_RESAMPLING_FORCE_INT32 = 0x7fffffff /**< not a scheme */
 } rbslam_resampling;
 
+/** Where the SMP scan matcher starts (rbslam::SmpStart). */
+typedef enum rbslam_smp_start {
+  RBSLAM_SMP_START_PREDICTION = 0,              /**< the odometry prediction */
+  RBSLAM_SMP_START_SAMPLE = 1,                  /**< a motion-model draw */
+  RBSLAM_SMP_START_SAMPLE_THEN_PREDICTION = 2,  /**< a draw, the prediction if that match is poor */
+  RBSLAM_SMP_START_FORCE_INT32 = 0x7fffffff     /**< not a start */
+} rbslam_smp_start;
+
 /** Map extent. width_cells = height_cells = 0: the largest square the preset holds, centred on
  *  the start pose (origin_* ignored). */
 typedef struct rbslam_grid_map_params {
@@ -137,6 +145,8 @@ typedef struct rbslam_grid_params {
   rbslam_grid_matcher_params matcher;
   float smp_sigma_xy_m;           /**< [m] SMP stencil scale (0.02) */
   float smp_sigma_theta_rad;      /**< [rad] SMP stencil scale (0.01) */
+  rbslam_smp_start smp_start;     /**< SMP matcher start (rbslam_grid_default_params) */
+  float smp_start_scale;          /**< [-] std-dev scale of the start's draw, (0, 100] */
   rbslam_grid_look_ahead_params look_ahead;
   float weight_scale;             /**< [-] tempering of the log-weight increments, (0, 1] (0.15) */
   rbslam_resampling resampling;   /**< (SYSTEMATIC) */

@@ -219,9 +219,24 @@ bool GridSlamCore::ProposeScanMatching(int i, int slot) {
   PosePrior prior;
   prior.mean = predicted * params_.robot_T_laser;
   MotionSigmas(scan.odometry, params_.motion, &prior.sigma_x, &prior.sigma_y, &prior.sigma_theta);
-  const ScanMatchResult match = MatchScan(map, prior.mean, beams, params_.observation,
-                                          params_.matcher, &prior);
-  telemetry_.smp_evaluations += match.evaluations;
+  ScanMatchResult match;
+  if (params_.smp_start != SmpStart::kPrediction) {
+    OdometryNoise spread = params_.motion;
+    const float s2 = params_.smp_start_scale * params_.smp_start_scale;
+    spread.alpha1 *= s2;
+    spread.alpha2 *= s2;
+    spread.alpha3 *= s2;
+    spread.alpha4 *= s2;
+    const Se2f start =
+        SampleOdometry(p.world_T_robot, scan.odometry, spread, rng_) * params_.robot_T_laser;
+    match = MatchScan(map, start, beams, params_.observation, params_.matcher, &prior);
+    telemetry_.smp_evaluations += match.evaluations;
+  }
+  if (params_.smp_start == SmpStart::kPrediction ||
+      (params_.smp_start == SmpStart::kSampleThenPrediction && !match.good)) {
+    match = MatchScan(map, prior.mean, beams, params_.observation, params_.matcher, &prior);
+    telemetry_.smp_evaluations += match.evaluations;
+  }
   if (!match.good) return false;
   const Se2f matched = match.world_T_laser * params_.robot_T_laser.Inverse();
   PoseGaussian g;

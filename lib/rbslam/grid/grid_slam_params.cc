@@ -33,11 +33,16 @@ Status GridSlamParams::Validate() const {
   RBSLAM_TRY(matcher.Validate());
   const float v[] = {smp_sigma_xy, smp_sigma_theta, resample_threshold, min_translation,
                      min_rotation, max_translation_increment, max_rotation_increment,
-                     look_ahead.resample_threshold, weight_scale};
+                     look_ahead.resample_threshold, weight_scale, smp_start_scale};
   for (float x : v) {
     if (!std::isfinite(x)) return Status::InvalidArgument();
   }
   if (smp_sigma_xy <= 0.0f || smp_sigma_theta <= 0.0f) return Status::InvalidArgument();
+  if (smp_start != SmpStart::kPrediction && smp_start != SmpStart::kSample &&
+      smp_start != SmpStart::kSampleThenPrediction) {
+    return Status::InvalidArgument();
+  }
+  if (smp_start_scale <= 0.0f || smp_start_scale > 100.0f) return Status::InvalidArgument();
   if (weight_scale <= 0.0f || weight_scale > 1.0f) return Status::InvalidArgument();
   if (resample_threshold <= 0.0f || resample_threshold > 1.0f) return Status::InvalidArgument();
   if (look_ahead.resample_threshold < 0.0f || look_ahead.resample_threshold > 1.0f) {

@@ -22,6 +22,9 @@ enum class Proposal : std::uint8_t {
 };
 const char* ProposalName(Proposal proposal);
 
+/// Start of the SMP scan matcher (GridSlamParams::smp_start).
+enum class SmpStart : std::uint8_t { kPrediction, kSample, kSampleThenPrediction };
+
 enum class ResamplingScheme : std::uint8_t { kSystematic, kStratified, kResidual };
 
 struct GridSlamParams {
@@ -38,6 +41,19 @@ struct GridSlamParams {
   /// the std-devs of the Gaussian drawn from are floored at sigma / 2.
   float smp_sigma_xy = 0.02f;       ///< [m]
   float smp_sigma_theta = 0.01f;    ///< [rad]
+  /// SMP: where each particle's scan matcher starts. kPrediction: the odometry prediction.
+  /// kSample: a draw of the motion model with its std-devs scaled by smp_start_scale
+  /// (GMapping draws from the motion model before its optimize). kSampleThenPrediction (the
+  /// default): a draw, and the prediction again when that match is poor. The matcher's prior
+  /// and the proposal's motion term stay centred on the prediction. Measured on the seven shared
+  /// logs, five seeds each (README, "Real buildings"): starting every particle at the prediction,
+  /// fhw diverged in 2 of 5 runs at either update rule (a scan every ~1 m and 30-60 degree turns:
+  /// the climb from the prediction misses the basin) and Intel in 1 of 5 at the 1 m rule; drawn
+  /// starts give the particles different basins and the weights pick. A full-width draw alone
+  /// (kSample, scale 1) lands far off: thousands of poor matches fell back to the motion
+  /// model and acapulco got worse (0.27 -> 0.75 m at d = 100).
+  SmpStart smp_start = SmpStart::kSampleThenPrediction;
+  float smp_start_scale = 0.5f;  ///< SMP: std-dev scale of the start's draw, (0, 100] [-].
   LookAheadParams look_ahead;
   /// Tempering of the importance weights only (GMapping's 1 / ogain, ogain = 3): every log-weight
   /// increment (OP: log p(z | x, m); SMP: log eta; LP: log of the look-ahead evidence) is

@@ -47,6 +47,9 @@ inline GridSlamParams BoxFilterParams(const BoxScenarioParams& scenario, Proposa
   // that matches less than 0.3 of its hits is a wrong pose, not new space (with 0.1 SMP-50
   // failed the first 4 runs; 14 of 30 at 0.3).
   p.matcher.min_score_fraction = 0.3f;
+  // SMP starts its matcher at the odometry prediction, as when the figures of this world were
+  // measured (the real-log default draws the start from the motion model).
+  p.smp_start = SmpStart::kPrediction;
   return p;
 }
 
