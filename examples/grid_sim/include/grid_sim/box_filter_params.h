@@ -40,7 +40,7 @@ inline GridSlamParams BoxFilterParams(const BoxScenarioParams& scenario, Proposa
   // The simulated beams have independent Gaussian range noise and the walls are exact, so the
   // product of beam likelihoods is the right weight: no tempering (the library default 0.15 is
   // for real scans, whose beam errors are correlated). With 0.15 the paper's LP-20 succeeded in
-  // 4 of the first 9 runs (22 of 30 untempered): the look-ahead weights are what select the
+  // 4 of the first 9 runs (36 of 90 untempered): the look-ahead weights are what select the
   // particle that went the right way round the box.
   p.weight_scale = 1.0f;
   // The matcher's acceptance as before the real-log default: a scan of this world
