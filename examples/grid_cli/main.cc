@@ -75,9 +75,10 @@ void DeclareFlags(Flags& f, RunOptions& o, std::vector<std::string>* logs, bool*
       .DefaultText("0.15");
   f.Choice("--smp-start", &o.smp_start,
            {{"prediction", SmpStart::kPrediction}, {"sample", SmpStart::kSample},
-            {"sample-then-prediction", SmpStart::kSampleThenPrediction}},
-           "SMP: the matcher starts at the odometry prediction, at a motion-model draw, or at a "
-           "draw and then the prediction if that match is poor");
+            {"sample-then-prediction", SmpStart::kSampleThenPrediction},
+            {"both", SmpStart::kBoth}},
+           "SMP: the matcher starts at the odometry prediction, at a motion-model draw, at a "
+           "draw and then the prediction if that match is poor, or at both (the better kept)");
   f.Float("--smp-start-scale", &o.smp_start_scale, 0.01f, 10.0f, "",
           "SMP: std-dev scale of the matcher start's motion-model draw");
   f.Float("--sigma-hit", &o.sigma_hit, 0.001f, 10.0f, "m", "observation model sigma_hit");

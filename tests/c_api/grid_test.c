@@ -216,7 +216,7 @@ static void init_rejects_bad_params(void) {
       case 12: p.look_ahead.steps = 6; expected = RBSLAM_OUT_OF_RANGE; break;
       case 13: p.weight_scale = 0.0f; break;
       case 14: p.motion.alpha1 = (float)NAN; break;
-      case 15: p.smp_start = (rbslam_smp_start)3; break;
+      case 15: p.smp_start = (rbslam_smp_start)4; break;
       case 16: p.smp_start_scale = 0.0f; break;
       default: p.observation.sigma_hit_m = -1.0f; break;
     }

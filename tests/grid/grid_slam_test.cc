@@ -208,14 +208,16 @@ TEST_CASE("SMP from motion-model starts tracks the room loop; the starts are dra
   from_prediction.smp_start = SmpStart::kPrediction;
   const RunStats predicted =
       CheckRoomLoop("SMP predicted starts", from_prediction, kSteps, 0.1f, 0.1f);
-  for (const SmpStart start : {SmpStart::kSample, SmpStart::kSampleThenPrediction}) {
+  for (const SmpStart start :
+       {SmpStart::kSample, SmpStart::kSampleThenPrediction, SmpStart::kBoth}) {
     for (const float scale : {1.0f, 0.5f}) {
       GridSlamParams params = RoomParams(Proposal::kScanMatching);
       params.smp_start = start;
       params.smp_start_scale = scale;
-      const RunStats s = CheckRoomLoop(
-          start == SmpStart::kSample ? "SMP sampled starts" : "SMP sampled, then predicted",
-          params, kSteps, 0.1f, 0.1f);
+      const char* label = start == SmpStart::kSample                ? "SMP sampled starts"
+                          : start == SmpStart::kSampleThenPrediction ? "SMP sampled, then predicted"
+                                                                     : "SMP both starts";
+      const RunStats s = CheckRoomLoop(label, params, kSteps, 0.1f, 0.1f);
       // The draws are made: the same seed from the prediction gives another path.
       CHECK(s.mean_error != predicted.mean_error);
     }
@@ -490,7 +492,7 @@ TEST_CASE("Bad input returns a Status and leaves the filter unchanged (rng inclu
           CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
         }
         bad_params = params;
-        bad_params.smp_start = static_cast<SmpStart>(7);
+        bad_params.smp_start = static_cast<SmpStart>(4);
         CHECK(slam.Init(bad_params, path.truth[0]) == Status::InvalidArgument());
         CHECK(before.Equals(slam));
       }

@@ -82,7 +82,7 @@ Status Convert(const rbslam_grid_params& p, std::int32_t table_patches, GridSlam
   const int smp_start = rbslam::c_api::EnumInt(p.smp_start);
   if (proposal < RBSLAM_PROPOSAL_ODOMETRY || proposal > RBSLAM_PROPOSAL_LOOK_AHEAD ||
       smp_start < RBSLAM_SMP_START_PREDICTION ||
-      smp_start > RBSLAM_SMP_START_SAMPLE_THEN_PREDICTION ||
+      smp_start > RBSLAM_SMP_START_BOTH ||
       resampling < RBSLAM_RESAMPLING_SYSTEMATIC || resampling > RBSLAM_RESAMPLING_RESIDUAL ||
       !IsBool(p.look_ahead.scan_matched) || !IsBool(p.look_ahead.guide_on_poor_match) ||
       p.particles < 0) {

@@ -59,6 +59,7 @@ typedef enum rbslam_smp_start {
   RBSLAM_SMP_START_PREDICTION = 0,              /**< the odometry prediction */
   RBSLAM_SMP_START_SAMPLE = 1,                  /**< a motion-model draw */
   RBSLAM_SMP_START_SAMPLE_THEN_PREDICTION = 2,  /**< a draw, the prediction if that match is poor */
+  RBSLAM_SMP_START_BOTH = 3,                    /**< both climbs, the higher objective kept */
   RBSLAM_SMP_START_FORCE_INT32 = 0x7fffffff     /**< not a start */
 } rbslam_smp_start;
 

@@ -232,10 +232,15 @@ bool GridSlamCore::ProposeScanMatching(int i, int slot) {
     match = MatchScan(map, start, beams, params_.observation, params_.matcher, &prior);
     telemetry_.smp_evaluations += match.evaluations;
   }
-  if (params_.smp_start == SmpStart::kPrediction ||
+  if (params_.smp_start == SmpStart::kPrediction || params_.smp_start == SmpStart::kBoth ||
       (params_.smp_start == SmpStart::kSampleThenPrediction && !match.good)) {
-    match = MatchScan(map, prior.mean, beams, params_.observation, params_.matcher, &prior);
-    telemetry_.smp_evaluations += match.evaluations;
+    const ScanMatchResult from_prediction =
+        MatchScan(map, prior.mean, beams, params_.observation, params_.matcher, &prior);
+    telemetry_.smp_evaluations += from_prediction.evaluations;
+    if (params_.smp_start != SmpStart::kBoth || !match.good ||
+        (from_prediction.good && from_prediction.objective >= match.objective)) {
+      match = from_prediction;
+    }
   }
   if (!match.good) return false;
   const Se2f matched = match.world_T_laser * params_.robot_T_laser.Inverse();

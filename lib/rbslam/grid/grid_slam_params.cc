@@ -39,7 +39,7 @@ Status GridSlamParams::Validate() const {
   }
   if (smp_sigma_xy <= 0.0f || smp_sigma_theta <= 0.0f) return Status::InvalidArgument();
   if (smp_start != SmpStart::kPrediction && smp_start != SmpStart::kSample &&
-      smp_start != SmpStart::kSampleThenPrediction) {
+      smp_start != SmpStart::kSampleThenPrediction && smp_start != SmpStart::kBoth) {
     return Status::InvalidArgument();
   }
   if (smp_start_scale <= 0.0f || smp_start_scale > 100.0f) return Status::InvalidArgument();

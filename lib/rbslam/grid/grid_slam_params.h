@@ -23,7 +23,7 @@ enum class Proposal : std::uint8_t {
 const char* ProposalName(Proposal proposal);
 
 /// Start of the SMP scan matcher (GridSlamParams::smp_start).
-enum class SmpStart : std::uint8_t { kPrediction, kSample, kSampleThenPrediction };
+enum class SmpStart : std::uint8_t { kPrediction, kSample, kSampleThenPrediction, kBoth };
 
 enum class ResamplingScheme : std::uint8_t { kSystematic, kStratified, kResidual };
 
@@ -44,7 +44,8 @@ struct GridSlamParams {
   /// SMP: where each particle's scan matcher starts. kPrediction: the odometry prediction.
   /// kSample: a draw of the motion model with its std-devs scaled by smp_start_scale
   /// (GMapping draws from the motion model before its optimize). kSampleThenPrediction (the
-  /// default): a draw, and the prediction again when that match is poor. The matcher's prior
+  /// default): a draw, and the prediction again when that match is poor. kBoth: both climbs,
+  /// the higher objective J kept (twice the matcher's work). The matcher's prior
   /// and the proposal's motion term stay centred on the prediction. Measured on the seven shared
   /// logs, five seeds each (README, "Real buildings"): starting every particle at the prediction,
   /// fhw diverged in 2 of 5 runs at either update rule (a scan every ~1 m and 30-60 degree turns:

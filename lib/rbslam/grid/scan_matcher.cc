@@ -102,6 +102,7 @@ ScanMatchResult MatchScan(const OccupancyGrid& grid, const Se2f& world_T_laser_g
   }
   const auto used = static_cast<int>((beams.size() + static_cast<std::size_t>(stride) - 1) /
                                      static_cast<std::size_t>(stride));
+  result.objective = objective;
   result.good = used >= params.min_beams &&
                 result.score >= params.min_score_fraction * static_cast<float>(used);
   return result;

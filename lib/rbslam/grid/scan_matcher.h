@@ -54,6 +54,7 @@ struct ScanMatcherParams {
 struct ScanMatchResult {
   Se2f world_T_laser;          ///< [m, m, rad] best laser pose found.
   float score = 0.0f;          ///< EndpointScore at the best pose.
+  float objective = 0.0f;      ///< J at the best pose: score minus the prior's penalty.
   std::int32_t evaluations = 0;
   bool good = false;           ///< score passed min_score_fraction and min_beams.
 };
