@@ -215,11 +215,7 @@ void Run(const RunOptions& o, RunReport* rep) {
   params.smp_start_scale = o.smp_start_scale;
   params.observation.sigma_hit = o.sigma_hit;
   params.observation.window_cells = o.window_cells;
-  const float m2 = o.motion_noise_scale * o.motion_noise_scale;
-  params.motion.alpha1 *= m2;
-  params.motion.alpha2 *= m2;
-  params.motion.alpha3 *= m2;
-  params.motion.alpha4 *= m2;
+  params.motion = params.motion.Scaled(o.motion_noise_scale);
   if (o.motion_noise_scale < 1.0f) {
     params.motion.min_sigma_trans *= o.motion_noise_scale;
     params.motion.min_sigma_rot *= o.motion_noise_scale;

@@ -219,28 +219,26 @@ bool GridSlamCore::ProposeScanMatching(int i, int slot) {
   PosePrior prior;
   prior.mean = predicted * params_.robot_T_laser;
   MotionSigmas(scan.odometry, params_.motion, &prior.sigma_x, &prior.sigma_y, &prior.sigma_theta);
-  ScanMatchResult match;
-  if (params_.smp_start != SmpStart::kPrediction) {
-    OdometryNoise spread = params_.motion;
-    const float s2 = params_.smp_start_scale * params_.smp_start_scale;
-    spread.alpha1 *= s2;
-    spread.alpha2 *= s2;
-    spread.alpha3 *= s2;
-    spread.alpha4 *= s2;
-    const Se2f start =
-        SampleOdometry(p.world_T_robot, scan.odometry, spread, rng_) * params_.robot_T_laser;
+  const SmpStart mode = params_.smp_start;
+  ScanMatchResult match;  // not good until a climb ran
+  if (mode != SmpStart::kPrediction) {
+    const Se2f start = SampleOdometry(p.world_T_robot, scan.odometry,
+                                      params_.motion.Scaled(params_.smp_start_scale), rng_) *
+                       params_.robot_T_laser;
     match = MatchScan(map, start, beams, params_.observation, params_.matcher, &prior);
     telemetry_.smp_evaluations += match.evaluations;
   }
-  if (params_.smp_start == SmpStart::kPrediction || params_.smp_start == SmpStart::kBoth ||
-      (params_.smp_start == SmpStart::kSampleThenPrediction && !match.good)) {
+  const bool climb_from_prediction =
+      mode == SmpStart::kPrediction || mode == SmpStart::kBoth ||
+      (mode == SmpStart::kSampleThenPrediction && !match.good);
+  if (climb_from_prediction) {
     const ScanMatchResult from_prediction =
         MatchScan(map, prior.mean, beams, params_.observation, params_.matcher, &prior);
     telemetry_.smp_evaluations += from_prediction.evaluations;
-    if (params_.smp_start != SmpStart::kBoth || !match.good ||
-        (from_prediction.good && from_prediction.objective >= match.objective)) {
-      match = from_prediction;
-    }
+    // kBoth keeps the drawn start's match only when it is good and has the higher objective.
+    const bool keep_drawn = mode == SmpStart::kBoth && match.good &&
+                            !(from_prediction.good && from_prediction.objective >= match.objective);
+    if (!keep_drawn) match = from_prediction;
   }
   if (!match.good) return false;
   const Se2f matched = match.world_T_laser * params_.robot_T_laser.Inverse();

@@ -26,6 +26,16 @@ struct OdometryNoise {
   float min_sigma_rot = 0.002f;    ///< [rad] floor of the rotation std-devs.
 
   [[nodiscard]] Status Validate() const;
+  /// The same model with every std-dev (not the floors) scaled by `std_scale` (alphas x s^2).
+  [[nodiscard]] OdometryNoise Scaled(float std_scale) const {
+    OdometryNoise n = *this;
+    const float s2 = std_scale * std_scale;
+    n.alpha1 *= s2;
+    n.alpha2 *= s2;
+    n.alpha3 *= s2;
+    n.alpha4 *= s2;
+    return n;
+  }
 };
 
 /// (rot1, trans, rot2) decomposition of an increment (see file comment).
